@@ -1,0 +1,1 @@
+//! Analysis of hybrid periodic orbits: Poincaré maps and shooting.

@@ -1,0 +1,18 @@
+//! # quartic_gait
+//!
+//! The quartic running model of Carvalho, Botto and Martins ("Quartic Oscillator Model with
+//! Applications in Locomotion") as a running-gait template: the model family, a hybrid
+//! integrator with exactly located events, the apex return map, and the paper's
+//! parameterization (§V-A).
+//!
+//! Layers, each importing only those before it:
+//! `math → model → integrate → analysis → params/cli`.
+//! The model code is pure (no I/O, no allocation); only the ROS layer knows about ROS.
+#![warn(missing_docs)]
+#![forbid(unsafe_code)]
+
+pub mod math;
+pub mod model;
+pub mod integrate;
+pub mod analysis;
+pub mod params;

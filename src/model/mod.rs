@@ -1,0 +1,1 @@
+//! Models: vector fields, guards and resets, written out separately (no I/O, no allocation).

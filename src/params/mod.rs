@@ -1,0 +1,1 @@
+//! Parameter files in the ROS 2 form and `name:=value` overrides.
