@@ -6,13 +6,14 @@
 //! parameterization (§V-A).
 //!
 //! Layers, each importing only those before it:
-//! `math → model → integrate → analysis → params/cli`.
+//! `math → model → integrate → sim → analysis`; `params` and the binaries sit on top.
 //! The model code is pure (no I/O, no allocation); only the ROS layer knows about ROS.
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+pub mod analysis;
+pub mod integrate;
 pub mod math;
 pub mod model;
-pub mod integrate;
-pub mod analysis;
 pub mod params;
+pub mod sim;

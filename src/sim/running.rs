@@ -1,0 +1,750 @@
+//! The hybrid simulator of the quartic running model: offline (event to event) and real-time
+//! (exactly `dt` per call, however many events fall inside) modes share one code path.
+//!
+//! Flight is solved in closed form ([`Ballistic`]); stance is integrated by Dormand–Prince 5(4)
+//! with the liftoff guard and the mid-stance and peak-force monitors located on the dense output.
+//! Nothing here allocates after construction.
+
+use crate::integrate::{self, Advance, DormandPrince54, IntegrateError, Tolerance};
+use crate::math::{Vec2, Vector};
+use crate::model::ModelError;
+use crate::model::running::{
+    Ballistic, FallGuard, FlightFailure, LegKinematics, LiftoffGuard, MaxCompressionGuard,
+    PeakForceGuard, RunningParams, Stance, leg_damping, touchdown_angle, vbla_direction,
+    vbla_foot_point,
+};
+
+/// Integrator steps allowed per call of [`RunningSim::next_event`].
+const MAX_STEPS_PER_CALL: usize = 100_000;
+/// Events allowed inside one [`RunningSim::advance_to`] call before it reports a failure.
+const MAX_EVENTS_PER_ADVANCE: usize = 64;
+/// A stance longer than this many natural periods 2π/ω never lifts off (α ≥ A: no flight).
+const MAX_STANCE_PERIODS: f64 = 20.0;
+
+/// Phase of the gait.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Phase {
+    /// Ballistic flight.
+    Flight,
+    /// Foot on the ground.
+    Stance,
+}
+
+/// Kinds of hybrid events.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EventKind {
+    /// The VBLA foot point reached the floor while descending; a stance begins.
+    Touchdown,
+    /// ṡ = 0 in stance (maximum compression, mid-stance).
+    MaxCompression,
+    /// A local maximum of the leg force.
+    PeakForce,
+    /// s = 0 with ṡ < 0; a flight begins.
+    Liftoff,
+    /// ẏ = 0 in flight (the Poincaré section Σ of §V).
+    Apex,
+    /// The centre of mass reached the floor.
+    Fall,
+}
+
+/// A located event: exact time, state x⁻, foot point and stride index.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Event {
+    /// What happened.
+    pub kind: EventKind,
+    /// Exact event time [s].
+    pub t: f64,
+    /// State (x, ẋ, y, ẏ) at the event.
+    pub x: Vector<4>,
+    /// Contact point in stance, VBLA foot point in flight.
+    pub foot: Vec2,
+    /// Stride index: incremented at each touchdown.
+    pub stride: u64,
+    /// Leg angle to the horizontal at this stride's touchdown [rad].
+    pub touchdown_angle: f64,
+}
+
+/// Receives events (a fixed buffer in the real-time loop, a `Vec` offline).
+pub trait EventSink {
+    /// Takes one event.
+    fn push(&mut self, event: Event);
+}
+
+impl EventSink for Vec<Event> {
+    fn push(&mut self, event: Event) {
+        Vec::push(self, event);
+    }
+}
+
+/// Discards events.
+impl EventSink for () {
+    fn push(&mut self, _event: Event) {}
+}
+
+/// A fixed-capacity event buffer that counts what it cannot hold (no allocation).
+#[derive(Clone, Debug)]
+pub struct EventBuffer<const C: usize> {
+    events: [Option<Event>; C],
+    len: usize,
+    dropped: u64,
+}
+
+impl<const C: usize> Default for EventBuffer<C> {
+    fn default() -> Self {
+        Self {
+            events: [None; C],
+            len: 0,
+            dropped: 0,
+        }
+    }
+}
+
+impl<const C: usize> EventBuffer<C> {
+    /// The buffered events, oldest first.
+    pub fn iter(&self) -> impl Iterator<Item = &Event> {
+        self.events[..self.len].iter().flatten()
+    }
+    /// Number of buffered events.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+    /// Whether the buffer is empty.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+    /// Events dropped because the buffer was full, since creation.
+    pub fn dropped(&self) -> u64 {
+        self.dropped
+    }
+    /// Empties the buffer (the drop count is kept).
+    pub fn clear(&mut self) {
+        self.len = 0;
+    }
+}
+
+impl<const C: usize> EventSink for EventBuffer<C> {
+    fn push(&mut self, event: Event) {
+        if self.len < C {
+            self.events[self.len] = Some(event);
+            self.len += 1;
+        } else {
+            self.dropped += 1;
+        }
+    }
+}
+
+/// What one stance looked like (for the gait metrics of Table III).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct StanceRecord {
+    /// Touchdown time [s].
+    pub t_touchdown: f64,
+    /// Liftoff time [s] (NaN while the stance lasts).
+    pub t_liftoff: f64,
+    /// State at touchdown.
+    pub touchdown_state: Vector<4>,
+    /// State at liftoff.
+    pub liftoff_state: Vector<4>,
+    /// Contact point.
+    pub foot: Vec2,
+    /// Largest compression Δℓ [m].
+    pub max_compression: f64,
+    /// Time of the largest compression [s].
+    pub t_max_compression: f64,
+    /// Largest leg-force magnitude [N].
+    pub peak_force: f64,
+    /// Leg angle to the horizontal at touchdown [rad].
+    pub touchdown_angle: f64,
+}
+
+impl StanceRecord {
+    /// Contact time t_c [s].
+    pub fn contact_time(&self) -> f64 {
+        self.t_liftoff - self.t_touchdown
+    }
+}
+
+/// An apex (a point of the Poincaré section Σ, §V).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ApexState {
+    /// Apex time [s].
+    pub t: f64,
+    /// World state (x, ẋ, y, 0).
+    pub x: Vector<4>,
+    /// Centre-of-mass position at the last touchdown.
+    pub touchdown_position: Vec2,
+    /// Floor height [m].
+    pub floor: f64,
+}
+
+impl ApexState {
+    /// The paper's X = (x, ẋ, y, ẏ), measured from the position at the last touchdown (§V).
+    pub fn relative(&self) -> Vector<4> {
+        Vector::<4>::new(
+            self.x[0] - self.touchdown_position.x,
+            self.x[1],
+            self.x[2] - self.touchdown_position.y,
+            self.x[3],
+        )
+    }
+    /// Forward speed ẋ [m/s].
+    pub fn speed(&self) -> f64 {
+        self.x[1]
+    }
+    /// Absolute apex height above the floor [m].
+    pub fn height(&self) -> f64 {
+        self.x[2] - self.floor
+    }
+}
+
+/// A snapshot of the template at one instant (what the node publishes every tick).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// Time [s].
+    pub t: f64,
+    /// Phase.
+    pub phase: Phase,
+    /// Stride index.
+    pub stride: u64,
+    /// State (x, ẋ, y, ẏ).
+    pub x: Vector<4>,
+    /// Contact point in stance, VBLA foot point in flight.
+    pub foot: Vec2,
+    /// Leg length ℓ [m] (ℓ0 in flight).
+    pub leg_length: f64,
+    /// Unit leg direction from foot to centre of mass.
+    pub leg_direction: Vec2,
+    /// Compression s [m] (0 in flight).
+    pub compression: f64,
+    /// Compression rate ṡ [m/s] (0 in flight).
+    pub compression_rate: f64,
+    /// Leg force on the centre of mass [N] (zero in flight).
+    pub force: Vec2,
+    /// Leg stiffness m·ω² [N/m].
+    pub stiffness: f64,
+    /// Instantaneous damping m·ω·ε·(s⁴/δ² − s²) [N·s/m], eq. (15).
+    pub damping: f64,
+    /// Rest length ℓ0 [m].
+    pub rest_length: f64,
+    /// Amplitude δ [m] in force.
+    pub amplitude: f64,
+    /// Energy regulation ε [1/m²] in force.
+    pub energy_regulation: f64,
+    /// Forward speed at the last apex [m/s] (NaN before the first).
+    pub last_apex_speed: f64,
+}
+
+/// Simulation failures.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// Invalid parameters or initial state.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// The stance integration failed.
+    #[error(transparent)]
+    Integrate(#[from] IntegrateError),
+    /// The VBLA foot point is at or below the floor when the descent begins: no touchdown
+    /// crossing can happen.
+    #[error(
+        "the state never touches down: at t = {t} s, when the descent begins, the VBLA foot point is {foot_height} m from the floor (raise the apex or shorten the leg)"
+    )]
+    NeverTouchesDown {
+        /// Time of the check [s].
+        t: f64,
+        /// Foot-point height [m].
+        foot_height: f64,
+    },
+    /// The stance did not end: the hop has no flight (α ≥ A, §IV).
+    #[error(
+        "no liftoff within {duration} s of the touchdown at t = {t_touchdown} s: the gait has no flight (δ too small for α = g/ω², see eq. 9)"
+    )]
+    NoLiftoff {
+        /// Touchdown time [s].
+        t_touchdown: f64,
+        /// How long the stance was followed [s].
+        duration: f64,
+    },
+    /// The apex forward speed is not positive.
+    #[error(
+        "backward running: forward speed {speed} m/s at the apex at t = {t} s (the model runs forward only)"
+    )]
+    BackwardRunning {
+        /// Apex time [s].
+        t: f64,
+        /// Forward speed [m/s].
+        speed: f64,
+    },
+    /// The simulator fell earlier and must be reset.
+    #[error("the model fell (centre of mass reached the floor at t = {t} s); reset it")]
+    Fallen {
+        /// Time of the fall [s].
+        t: f64,
+    },
+    /// More events than expected in one advance (a chattering contact).
+    #[error(
+        "more than {MAX_EVENTS_PER_ADVANCE} events in one advance ending at t = {t} s (grazing contact)"
+    )]
+    TooManyEvents {
+        /// Target time [s].
+        t: f64,
+    },
+}
+
+/// The mutable hybrid state of the running model (Drake's Context); [`RunningParams`] is the
+/// immutable model.
+#[derive(Clone, Debug)]
+pub struct RunningSim {
+    params: RunningParams,
+    pending: Option<RunningParams>,
+    floor: f64,
+    t: f64,
+    x: Vector<4>,
+    phase: Phase,
+    arc: Ballistic,
+    apex_due: Option<f64>,
+    touchdown_due: f64,
+    foot: Vec2,
+    stride: u64,
+    touchdown_position: Vec2,
+    stance: StanceRecord,
+    last_apex_speed: f64,
+    fallen_at: Option<f64>,
+    ig: DormandPrince54<4>,
+}
+
+impl RunningSim {
+    /// Starts at a touchdown with velocity `v` = (ẋ, ẏ), ẏ < 0: the foot is placed by VBLA on the
+    /// floor at height 0, and the position follows (this is how Table I's X(0) is read).
+    pub fn at_touchdown(
+        params: RunningParams,
+        t0: f64,
+        velocity: Vec2,
+        tol: Tolerance,
+    ) -> Result<Self, SimError> {
+        let params = params.validated()?;
+        if !(velocity.x.is_finite() && velocity.y.is_finite()) {
+            return Err(ModelError::InvalidState("touchdown velocity must be finite").into());
+        }
+        if velocity.y >= 0.0 {
+            return Err(ModelError::InvalidState(
+                "touchdown requires a descending velocity (ẏ < 0)",
+            )
+            .into());
+        }
+        let o = vbla_direction(&params, velocity.x, velocity.y);
+        let x = Vector::<4>::new(0.0, velocity.x, -params.leg_length * o.y, velocity.y);
+        let mut sim = Self::blank(params, t0, x, tol);
+        sim.begin_stance(t0, x);
+        Ok(sim)
+    }
+
+    /// Starts at an apex with forward speed `speed` and height `height` above the floor.
+    pub fn at_apex(
+        params: RunningParams,
+        t0: f64,
+        speed: f64,
+        height: f64,
+        tol: Tolerance,
+    ) -> Result<Self, SimError> {
+        let params = params.validated()?;
+        if !(speed.is_finite() && height.is_finite()) {
+            return Err(ModelError::InvalidState("apex speed and height must be finite").into());
+        }
+        if speed <= 0.0 {
+            return Err(SimError::BackwardRunning { t: t0, speed });
+        }
+        if height <= 0.0 {
+            return Err(ModelError::InvalidState("apex height must be above the floor").into());
+        }
+        let x = Vector::<4>::new(0.0, speed, height, 0.0);
+        let mut sim = Self::blank(params, t0, x, tol);
+        sim.touchdown_position = Vec2::new(0.0, height);
+        sim.begin_flight(t0, x)?;
+        sim.last_apex_speed = speed;
+        Ok(sim)
+    }
+
+    fn blank(params: RunningParams, t0: f64, x: Vector<4>, tol: Tolerance) -> Self {
+        Self {
+            params,
+            pending: None,
+            floor: 0.0,
+            t: t0,
+            x,
+            phase: Phase::Flight,
+            arc: Ballistic {
+                t0,
+                x0: x,
+                gravity: params.gravity,
+            },
+            apex_due: None,
+            touchdown_due: f64::INFINITY,
+            foot: Vec2::zeros(),
+            stride: 0,
+            touchdown_position: Vec2::new(x[0], x[2]),
+            stance: StanceRecord {
+                t_liftoff: f64::NAN,
+                ..Default::default()
+            },
+            last_apex_speed: f64::NAN,
+            fallen_at: None,
+            ig: DormandPrince54::new(tol),
+        }
+    }
+
+    /// Parameters in force.
+    pub fn params(&self) -> &RunningParams {
+        &self.params
+    }
+    /// Current time [s].
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+    /// Current state (x, ẋ, y, ẏ).
+    pub fn state(&self) -> &Vector<4> {
+        &self.x
+    }
+    /// Current phase.
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+    /// Stride index (touchdowns so far).
+    pub fn stride(&self) -> u64 {
+        self.stride
+    }
+    /// The current or last stance.
+    pub fn stance(&self) -> &StanceRecord {
+        &self.stance
+    }
+    /// Floor height [m].
+    pub fn floor(&self) -> f64 {
+        self.floor
+    }
+    /// Centre-of-mass position at the last touchdown.
+    pub fn touchdown_position(&self) -> Vec2 {
+        self.touchdown_position
+    }
+    /// Forward speed at the last apex [m/s] (NaN before the first).
+    pub fn last_apex_speed(&self) -> f64 {
+        self.last_apex_speed
+    }
+    /// Integrator work counters.
+    pub fn integrator_stats(&self) -> integrate::Stats {
+        self.ig.stats()
+    }
+
+    /// New parameters that take effect at the next apex (so the leg force stays continuous).
+    pub fn schedule_params(&mut self, params: RunningParams) -> Result<(), ModelError> {
+        self.pending = Some(params.validated()?);
+        Ok(())
+    }
+
+    /// Changes the floor height (a step in the ground); takes effect for the next touchdown.
+    pub fn set_floor(&mut self, floor: f64) -> Result<(), SimError> {
+        if !floor.is_finite() {
+            return Err(ModelError::InvalidState("floor height must be finite").into());
+        }
+        self.floor = floor;
+        if self.phase == Phase::Flight {
+            self.schedule_touchdown()?;
+        }
+        Ok(())
+    }
+
+    /// Adds an impulsive velocity change Δv (a push) at the current instant.
+    pub fn push(&mut self, dv: Vec2) -> Result<(), SimError> {
+        self.x[1] += dv.x;
+        self.x[3] += dv.y;
+        match self.phase {
+            Phase::Flight => self.begin_flight(self.t, self.x),
+            Phase::Stance => {
+                let stance = Stance {
+                    params: &self.params,
+                    foot: self.foot,
+                };
+                self.ig.init(&stance, self.t, self.x);
+                Ok(())
+            }
+        }
+    }
+
+    fn begin_stance(&mut self, t: f64, x: Vector<4>) {
+        let o = vbla_direction(&self.params, x[1], x[3]);
+        self.foot = Vec2::new(x[0] + self.params.leg_length * o.x, self.floor);
+        self.phase = Phase::Stance;
+        self.stride += 1;
+        self.touchdown_position = Vec2::new(x[0], x[2]);
+        self.stance = StanceRecord {
+            t_touchdown: t,
+            t_liftoff: f64::NAN,
+            touchdown_state: x,
+            liftoff_state: x,
+            foot: self.foot,
+            max_compression: 0.0,
+            t_max_compression: t,
+            peak_force: 0.0,
+            touchdown_angle: touchdown_angle(&self.params, x[1], x[3]),
+        };
+        let stance = Stance {
+            params: &self.params,
+            foot: self.foot,
+        };
+        self.ig.init(&stance, t, x);
+    }
+
+    fn begin_flight(&mut self, t: f64, x: Vector<4>) -> Result<(), SimError> {
+        self.phase = Phase::Flight;
+        self.arc = Ballistic {
+            t0: t,
+            x0: x,
+            gravity: self.params.gravity,
+        };
+        self.apex_due = self.arc.apex_time();
+        self.schedule_touchdown()
+    }
+
+    fn schedule_touchdown(&mut self) -> Result<(), SimError> {
+        self.touchdown_due = match self.arc.touchdown_time(&self.params, self.floor) {
+            Ok(t) => t,
+            Err(FlightFailure::NoClearance { t, foot_height }) => {
+                return Err(SimError::NeverTouchesDown { t, foot_height });
+            }
+            Err(FlightFailure::NonFinite) => {
+                return Err(IntegrateError::NonFinite { t: self.t }.into());
+            }
+        };
+        Ok(())
+    }
+
+    fn event(&self, kind: EventKind) -> Event {
+        Event {
+            kind,
+            t: self.t,
+            x: self.x,
+            foot: self.foot_point(),
+            stride: self.stride,
+            touchdown_angle: self.stance.touchdown_angle,
+        }
+    }
+
+    fn foot_point(&self) -> Vec2 {
+        match self.phase {
+            Phase::Stance => self.foot,
+            Phase::Flight => vbla_foot_point(&self.params, &self.x),
+        }
+    }
+
+    /// Advances to the next event or to `t_limit`, whichever comes first, and returns the event.
+    ///
+    /// Postcondition: on `Ok(None)` the state is at `t_limit`; on `Ok(Some(e))` it is at `e.t`
+    /// (after the reset). A `Fall` event leaves the simulator fallen: reset it to go on.
+    pub fn next_event(&mut self, t_limit: f64) -> Result<Option<Event>, SimError> {
+        if let Some(t) = self.fallen_at {
+            return Err(SimError::Fallen { t });
+        }
+        match self.phase {
+            Phase::Flight => self.next_flight_event(t_limit),
+            Phase::Stance => self.next_stance_event(t_limit),
+        }
+    }
+
+    fn next_flight_event(&mut self, t_limit: f64) -> Result<Option<Event>, SimError> {
+        let apex = self.apex_due.unwrap_or(f64::INFINITY);
+        let next = apex.min(self.touchdown_due);
+        if next > t_limit {
+            self.t = t_limit;
+            self.x = self.arc.state_at(t_limit);
+            return Ok(None);
+        }
+        self.t = next;
+        self.x = self.arc.state_at(next);
+        if apex <= self.touchdown_due {
+            self.x[3] = 0.0;
+            self.apex_due = None;
+            self.last_apex_speed = self.x[1];
+            if self.x[1] <= 0.0 {
+                return Err(SimError::BackwardRunning {
+                    t: next,
+                    speed: self.x[1],
+                });
+            }
+            if let Some(p) = self.pending.take() {
+                self.params = p;
+                self.arc.gravity = p.gravity;
+                self.schedule_touchdown()?;
+            }
+            return Ok(Some(self.event(EventKind::Apex)));
+        }
+        self.begin_stance(next, self.x);
+        Ok(Some(self.event(EventKind::Touchdown)))
+    }
+
+    fn next_stance_event(&mut self, t_limit: f64) -> Result<Option<Event>, SimError> {
+        let params = self.params;
+        let stance = Stance {
+            params: &params,
+            foot: self.foot,
+        };
+        let max_duration = MAX_STANCE_PERIODS * std::f64::consts::TAU / params.omega();
+        let t_cap = t_limit.min(self.stance.t_touchdown + max_duration);
+        let liftoff = LiftoffGuard(&stance);
+        let midstance = MaxCompressionGuard(&stance);
+        let peak = PeakForceGuard(&stance);
+        let fall = FallGuard { floor: self.floor };
+        let guards: [&dyn crate::model::Guard<4>; 4] = [&liftoff, &midstance, &peak, &fall];
+        match integrate::advance(&mut self.ig, &stance, &guards, t_cap, MAX_STEPS_PER_CALL)? {
+            Advance::Reached => {
+                self.t = self.ig.t();
+                self.x = *self.ig.x();
+                if t_cap < t_limit {
+                    return Err(SimError::NoLiftoff {
+                        t_touchdown: self.stance.t_touchdown,
+                        duration: max_duration,
+                    });
+                }
+                Ok(None)
+            }
+            Advance::Event(c) => {
+                self.t = c.t;
+                self.x = c.x;
+                match c.guard {
+                    0 => {
+                        self.stance.t_liftoff = c.t;
+                        self.stance.liftoff_state = c.x;
+                        let ev = self.event(EventKind::Liftoff);
+                        self.begin_flight(c.t, c.x)?;
+                        Ok(Some(ev))
+                    }
+                    1 | 2 => {
+                        let leg = LegKinematics::new(&params, &self.foot, &c.x);
+                        let kind = if c.guard == 1 {
+                            if leg.compression > self.stance.max_compression {
+                                self.stance.max_compression = leg.compression;
+                                self.stance.t_max_compression = c.t;
+                            }
+                            EventKind::MaxCompression
+                        } else {
+                            let f = stance.force(&c.x).norm();
+                            self.stance.peak_force = self.stance.peak_force.max(f);
+                            EventKind::PeakForce
+                        };
+                        self.ig.init(&stance, c.t, c.x);
+                        Ok(Some(self.event(kind)))
+                    }
+                    _ => {
+                        self.fallen_at = Some(c.t);
+                        Ok(Some(self.event(EventKind::Fall)))
+                    }
+                }
+            }
+        }
+    }
+
+    /// Real-time mode: advances exactly to `t_target`, pushing every event on the way with its
+    /// exact time. After a `Fall` event it stops there and returns `Ok` (the state is at the fall).
+    pub fn advance_to(
+        &mut self,
+        t_target: f64,
+        events: &mut impl EventSink,
+    ) -> Result<(), SimError> {
+        for _ in 0..MAX_EVENTS_PER_ADVANCE {
+            if self.t >= t_target {
+                return Ok(());
+            }
+            if let Some(e) = self.next_event(t_target)? {
+                events.push(e);
+                if e.kind == EventKind::Fall {
+                    return Ok(());
+                }
+            }
+        }
+        if self.t >= t_target {
+            Ok(())
+        } else {
+            Err(SimError::TooManyEvents { t: t_target })
+        }
+    }
+
+    /// Offline mode: runs to the next apex, pushing the events on the way.
+    pub fn next_apex(&mut self, events: &mut impl EventSink) -> Result<ApexState, SimError> {
+        // A stride has at most a handful of events; the bound only stops a chattering contact.
+        for _ in 0..1024 {
+            match self.next_event(f64::INFINITY)? {
+                Some(e) if e.kind == EventKind::Apex => {
+                    events.push(e);
+                    return Ok(self.apex_state());
+                }
+                Some(e) if e.kind == EventKind::Fall => {
+                    events.push(e);
+                    return Err(SimError::Fallen { t: e.t });
+                }
+                Some(e) => events.push(e),
+                None => {}
+            }
+        }
+        Err(SimError::TooManyEvents { t: self.t })
+    }
+
+    /// The current state as an apex record (meaningful right after an apex event).
+    pub fn apex_state(&self) -> ApexState {
+        ApexState {
+            t: self.t,
+            x: self.x,
+            touchdown_position: self.touchdown_position,
+            floor: self.floor,
+        }
+    }
+
+    /// The template's state now.
+    pub fn sample(&self) -> Sample {
+        let p = &self.params;
+        let (leg, force, damping) = match self.phase {
+            Phase::Stance => {
+                let leg = LegKinematics::new(p, &self.foot, &self.x);
+                let stance = Stance {
+                    params: p,
+                    foot: self.foot,
+                };
+                (leg, stance.force(&self.x), leg_damping(p, leg.compression))
+            }
+            Phase::Flight => {
+                let o = vbla_direction(p, self.x[1], self.x[3]);
+                let leg = LegKinematics {
+                    length: p.leg_length,
+                    direction: -o,
+                    compression: 0.0,
+                    compression_rate: 0.0,
+                };
+                (leg, Vec2::zeros(), 0.0)
+            }
+        };
+        Sample {
+            t: self.t,
+            phase: self.phase,
+            stride: self.stride,
+            x: self.x,
+            foot: self.foot_point(),
+            leg_length: leg.length,
+            leg_direction: leg.direction,
+            compression: leg.compression,
+            compression_rate: leg.compression_rate,
+            force,
+            stiffness: p.stiffness,
+            damping,
+            rest_length: p.leg_length,
+            amplitude: p.amplitude,
+            energy_regulation: p.energy_regulation,
+            last_apex_speed: self.last_apex_speed,
+        }
+    }
+
+    /// Mechanical energy ½m‖v‖² + m·g·y + ½k·s² [J] (conserved when ε = 0).
+    pub fn energy(&self) -> f64 {
+        let p = &self.params;
+        let s = self.sample();
+        0.5 * p.mass * (self.x[1] * self.x[1] + self.x[3] * self.x[3])
+            + p.mass * p.gravity * self.x[2]
+            + 0.5 * p.stiffness * s.compression * s.compression
+    }
+}
