@@ -2,6 +2,7 @@
 //! convergence protocol, and Newton shooting for its fixed point.
 
 pub mod apex_map;
+pub mod oscillation;
 
 pub use apex_map::{
     ApexMap, Convergence, LimitCycle, StrideMetrics, fixed_point, iterate_from_touchdown,

@@ -37,6 +37,14 @@ pub enum IntegrateError {
         /// Time of the failure.
         t: f64,
     },
+    /// Too many steps without reaching the target.
+    #[error("more than {steps} steps without reaching t_end, at t = {t} s")]
+    MaxSteps {
+        /// Steps taken.
+        steps: usize,
+        /// Time reached.
+        t: f64,
+    },
     /// A step was asked to end at or before the current time.
     #[error("cannot step from t = {t} s to t_end = {t_end} s")]
     NoProgress {
@@ -73,6 +81,8 @@ pub struct Crossing<const N: usize> {
 pub enum Advance<const N: usize> {
     /// The target time was reached without a crossing; the integrator is at the target.
     Reached,
+    /// `max_steps` steps were taken without reaching the target or a crossing.
+    StepLimit,
     /// A guard crossed; the integrator has been rewound to the crossing time and must be
     /// re-`init`ed (with the reset state) before stepping on.
     Event(Crossing<N>),
@@ -101,7 +111,11 @@ pub fn advance<const N: usize, S: VectorField<N>>(
             return Ok(Advance::Event(c));
         }
     }
-    Err(IntegrateError::StepSizeTooSmall { t: ig.t(), h: 0.0 })
+    Ok(if ig.t() >= t_end {
+        Advance::Reached
+    } else {
+        Advance::StepLimit
+    })
 }
 
 /// Scans the last step for the earliest guard crossing.

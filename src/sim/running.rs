@@ -594,6 +594,11 @@ impl RunningSim {
         let fall = FallGuard { floor: self.floor };
         let guards: [&dyn crate::model::Guard<4>; 4] = [&liftoff, &midstance, &peak, &fall];
         match integrate::advance(&mut self.ig, &stance, &guards, t_cap, MAX_STEPS_PER_CALL)? {
+            Advance::StepLimit => Err(IntegrateError::MaxSteps {
+                steps: MAX_STEPS_PER_CALL,
+                t: self.ig.t(),
+            }
+            .into()),
             Advance::Reached => {
                 self.t = self.ig.t();
                 self.x = *self.ig.x();
