@@ -99,6 +99,25 @@ pub fn advance<const N: usize, S: VectorField<N>>(
     t_end: f64,
     max_steps: usize,
 ) -> Result<Advance<N>, IntegrateError> {
+    advance_monitored(ig, sys, guards, &[], &mut |_| {}, t_end, max_steps)
+}
+
+/// Most monitor crossings reported per step.
+const MAX_MONITOR_CROSSINGS: usize = 16;
+
+/// Like [`advance`], and also reports the crossings of `monitors` (guards that stop nothing,
+/// e.g. maximum compression) through `on_monitor`, in time order, without interrupting the
+/// integration: the trajectory is the same as without them. `Crossing::guard` indexes
+/// `monitors` there.
+pub fn advance_monitored<const N: usize, S: VectorField<N>>(
+    ig: &mut DormandPrince54<N>,
+    sys: &S,
+    guards: &[&dyn Guard<N>],
+    monitors: &[&dyn Guard<N>],
+    on_monitor: &mut dyn FnMut(Crossing<N>),
+    t_end: f64,
+    max_steps: usize,
+) -> Result<Advance<N>, IntegrateError> {
     for _ in 0..max_steps {
         if ig.t() >= t_end {
             return Ok(Advance::Reached);
@@ -106,7 +125,18 @@ pub fn advance<const N: usize, S: VectorField<N>>(
         let t0 = ig.t();
         let x0 = *ig.x();
         ig.step(sys, t_end)?;
-        if let Some(c) = earliest_crossing(ig, guards, t0, &x0)? {
+        let stop = earliest_crossing(ig, guards, t0, &x0)?;
+        if !monitors.is_empty() {
+            report_monitors(
+                ig,
+                monitors,
+                t0,
+                &x0,
+                stop.map_or(ig.t(), |c| c.t),
+                on_monitor,
+            )?;
+        }
+        if let Some(c) = stop {
             ig.rewind_to(c.t);
             return Ok(Advance::Event(c));
         }
@@ -116,6 +146,67 @@ pub fn advance<const N: usize, S: VectorField<N>>(
     } else {
         Advance::StepLimit
     })
+}
+
+/// Finds every monitor crossing on (t0, t_stop] of the last step (one per sub-interval) and
+/// reports them in time order.
+fn report_monitors<const N: usize>(
+    ig: &DormandPrince54<N>,
+    monitors: &[&dyn Guard<N>],
+    t0: f64,
+    x0: &Vector<N>,
+    t_stop: f64,
+    on_monitor: &mut dyn FnMut(Crossing<N>),
+) -> Result<(), IntegrateError> {
+    let t1 = ig.t();
+    let mut found = [None::<Crossing<N>>; MAX_MONITOR_CROSSINGS];
+    let mut n = 0;
+    for (gi, g) in monitors.iter().enumerate() {
+        let mut ta = t0;
+        let mut ga = g.value(t0, x0);
+        for k in 1..=SCAN_POINTS {
+            let tb = if k == SCAN_POINTS {
+                t1
+            } else {
+                t0 + (t1 - t0) * k as f64 / SCAN_POINTS as f64
+            };
+            let xb = if k == SCAN_POINTS {
+                *ig.x()
+            } else {
+                ig.interpolate(tb)
+            };
+            let gb = g.value(tb, &xb);
+            if g.direction().fires(ga, gb) {
+                let root =
+                    crate::math::roots::brent(|t| g.value(t, &ig.interpolate(t)), ta, tb, ga, gb)
+                        .ok_or(IntegrateError::RootNotConverged {
+                        guard: gi,
+                        t_lo: ta,
+                        t_hi: tb,
+                    })?;
+                if root.hi <= t_stop && n < MAX_MONITOR_CROSSINGS {
+                    found[n] = Some(Crossing {
+                        guard: gi,
+                        t: root.hi,
+                        x: ig.interpolate(root.hi),
+                    });
+                    n += 1;
+                }
+            }
+            ta = tb;
+            ga = gb;
+        }
+    }
+    let found = &mut found[..n];
+    found.sort_unstable_by(|a, b| {
+        let (ta, tb) = (
+            a.map_or(f64::INFINITY, |c| c.t),
+            b.map_or(f64::INFINITY, |c| c.t),
+        );
+        ta.total_cmp(&tb)
+    });
+    found.iter().flatten().for_each(|c| on_monitor(*c));
+    Ok(())
 }
 
 /// Scans the last step for the earliest guard crossing.

@@ -311,6 +311,36 @@ pub struct RunningSim {
     last_apex_speed: f64,
     fallen_at: Option<f64>,
     ig: DormandPrince54<4>,
+    queue: EventQueue,
+}
+
+/// Events located but not yet handed out (monitor crossings found inside a step).
+#[derive(Clone, Debug, Default)]
+struct EventQueue {
+    events: [Option<Event>; QUEUE_CAPACITY],
+    head: usize,
+    len: usize,
+}
+
+/// Capacity of the internal event queue (a stance step yields at most a few events).
+const QUEUE_CAPACITY: usize = 16;
+
+impl EventQueue {
+    fn push(&mut self, e: Event) {
+        if self.len < QUEUE_CAPACITY {
+            self.events[(self.head + self.len) % QUEUE_CAPACITY] = Some(e);
+            self.len += 1;
+        }
+    }
+    fn pop(&mut self) -> Option<Event> {
+        if self.len == 0 {
+            return None;
+        }
+        let e = self.events[self.head].take();
+        self.head = (self.head + 1) % QUEUE_CAPACITY;
+        self.len -= 1;
+        e
+    }
 }
 
 impl RunningSim {
@@ -390,6 +420,7 @@ impl RunningSim {
             last_apex_speed: f64::NAN,
             fallen_at: None,
             ig: DormandPrince54::new(tol),
+            queue: EventQueue::default(),
         }
     }
 
@@ -518,11 +549,18 @@ impl RunningSim {
     }
 
     fn event(&self, kind: EventKind) -> Event {
+        self.event_at(kind, self.t, self.x)
+    }
+
+    fn event_at(&self, kind: EventKind, t: f64, x: Vector<4>) -> Event {
         Event {
             kind,
-            t: self.t,
-            x: self.x,
-            foot: self.foot_point(),
+            t,
+            x,
+            foot: match self.phase {
+                Phase::Stance => self.foot,
+                Phase::Flight => vbla_foot_point(&self.params, &x),
+            },
             stride: self.stride,
             touchdown_angle: self.stance.touchdown_angle,
         }
@@ -540,6 +578,9 @@ impl RunningSim {
     /// Postcondition: on `Ok(None)` the state is at `t_limit`; on `Ok(Some(e))` it is at `e.t`
     /// (after the reset). A `Fall` event leaves the simulator fallen: reset it to go on.
     pub fn next_event(&mut self, t_limit: f64) -> Result<Option<Event>, SimError> {
+        if let Some(e) = self.queue.pop() {
+            return Ok(Some(e));
+        }
         if let Some(t) = self.fallen_at {
             return Err(SimError::Fallen { t });
         }
@@ -589,16 +630,50 @@ impl RunningSim {
         let max_duration = MAX_STANCE_PERIODS * std::f64::consts::TAU / params.omega();
         let t_cap = t_limit.min(self.stance.t_touchdown + max_duration);
         let liftoff = LiftoffGuard(&stance);
+        let fall = FallGuard { floor: self.floor };
         let midstance = MaxCompressionGuard(&stance);
         let peak = PeakForceGuard(&stance);
-        let fall = FallGuard { floor: self.floor };
-        let guards: [&dyn crate::model::Guard<4>; 4] = [&liftoff, &midstance, &peak, &fall];
-        match integrate::advance(&mut self.ig, &stance, &guards, t_cap, MAX_STEPS_PER_CALL)? {
-            Advance::StepLimit => Err(IntegrateError::MaxSteps {
-                steps: MAX_STEPS_PER_CALL,
-                t: self.ig.t(),
+        let guards: [&dyn crate::model::Guard<4>; 2] = [&liftoff, &fall];
+        let monitors: [&dyn crate::model::Guard<4>; 2] = [&midstance, &peak];
+        let mut found = [None::<integrate::Crossing<4>>; 8];
+        let mut n = 0;
+        let r = integrate::advance_monitored(
+            &mut self.ig,
+            &stance,
+            &guards,
+            &monitors,
+            &mut |c| {
+                if n < found.len() {
+                    found[n] = Some(c);
+                    n += 1;
+                }
+            },
+            t_cap,
+            MAX_STEPS_PER_CALL,
+        )?;
+        for c in found[..n].iter().flatten() {
+            let kind = if c.guard == 0 {
+                let s = LegKinematics::new(&params, &self.foot, &c.x).compression;
+                if s > self.stance.max_compression {
+                    self.stance.max_compression = s;
+                    self.stance.t_max_compression = c.t;
+                }
+                EventKind::MaxCompression
+            } else {
+                self.stance.peak_force = self.stance.peak_force.max(stance.force(&c.x).norm());
+                EventKind::PeakForce
+            };
+            let e = self.event_at(kind, c.t, c.x);
+            self.queue.push(e);
+        }
+        match r {
+            Advance::StepLimit => {
+                return Err(IntegrateError::MaxSteps {
+                    steps: MAX_STEPS_PER_CALL,
+                    t: self.ig.t(),
+                }
+                .into());
             }
-            .into()),
             Advance::Reached => {
                 self.t = self.ig.t();
                 self.x = *self.ig.x();
@@ -608,42 +683,24 @@ impl RunningSim {
                         duration: max_duration,
                     });
                 }
-                Ok(None)
             }
             Advance::Event(c) => {
                 self.t = c.t;
                 self.x = c.x;
-                match c.guard {
-                    0 => {
-                        self.stance.t_liftoff = c.t;
-                        self.stance.liftoff_state = c.x;
-                        let ev = self.event(EventKind::Liftoff);
-                        self.begin_flight(c.t, c.x)?;
-                        Ok(Some(ev))
-                    }
-                    1 | 2 => {
-                        let leg = LegKinematics::new(&params, &self.foot, &c.x);
-                        let kind = if c.guard == 1 {
-                            if leg.compression > self.stance.max_compression {
-                                self.stance.max_compression = leg.compression;
-                                self.stance.t_max_compression = c.t;
-                            }
-                            EventKind::MaxCompression
-                        } else {
-                            let f = stance.force(&c.x).norm();
-                            self.stance.peak_force = self.stance.peak_force.max(f);
-                            EventKind::PeakForce
-                        };
-                        self.ig.init(&stance, c.t, c.x);
-                        Ok(Some(self.event(kind)))
-                    }
-                    _ => {
-                        self.fallen_at = Some(c.t);
-                        Ok(Some(self.event(EventKind::Fall)))
-                    }
+                if c.guard == 0 {
+                    self.stance.t_liftoff = c.t;
+                    self.stance.liftoff_state = c.x;
+                    let e = self.event(EventKind::Liftoff);
+                    self.queue.push(e);
+                    self.begin_flight(c.t, c.x)?;
+                } else {
+                    self.fallen_at = Some(c.t);
+                    let e = self.event(EventKind::Fall);
+                    self.queue.push(e);
                 }
             }
         }
+        Ok(self.queue.pop())
     }
 
     /// Real-time mode: advances exactly to `t_target`, pushing every event on the way with its
