@@ -16,4 +16,6 @@ pub mod integrate;
 pub mod math;
 pub mod model;
 pub mod params;
+pub mod config;
+pub mod cli;
 pub mod sim;
