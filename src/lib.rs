@@ -11,8 +11,9 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+pub mod analysis;
+pub mod integrate;
 pub mod math;
 pub mod model;
-pub mod integrate;
-pub mod analysis;
 pub mod params;
+pub mod ros;

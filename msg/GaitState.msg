@@ -1,0 +1,57 @@
+# State of the quartic running model, published every control tick (1 kHz).
+#
+# Frames follow REP-103: x forward, y left, z up; SI units throughout.
+# All positions and vectors are expressed in header.frame_id (the world frame).
+#
+# The reference leg force on the centre of mass can be rebuilt from this message alone:
+#   u     = (com_position - foot_position) / leg_length
+#   force = (stiffness * compression + damping * compression_rate) * u
+# In flight the leg is unloaded: force is zero.
+
+# Gait phase.
+uint8 PHASE_FLIGHT=0
+uint8 PHASE_STANCE=1
+
+# stamp: simulation time of this state; frame_id: world frame.
+std_msgs/Header header
+
+# PHASE_FLIGHT or PHASE_STANCE.
+uint8 phase
+
+# Number of the current stride (incremented at each touchdown).
+uint64 stride_index
+
+# Centre-of-mass position [m].
+geometry_msgs/Point com_position
+# Centre-of-mass velocity [m/s].
+geometry_msgs/Vector3 com_velocity
+# Foot point [m]: the VBLA foot point in flight, the fixed contact point in stance.
+geometry_msgs/Point foot_position
+
+# Leg length |com_position - foot_position| [m].
+float64 leg_length
+# Leg compression s = rest_length - leg_length [m] (positive when compressed).
+float64 compression
+# Compression rate ds/dt [m/s].
+float64 compression_rate
+
+# Leg force on the centre of mass [N].
+geometry_msgs/Vector3 force
+
+# Leg impedance of the quartic model.
+# Leg rest length l0 [m].
+float64 rest_length
+# Leg stiffness m * omega^2 [N/m].
+float64 stiffness
+# Instantaneous damping m * omega * epsilon * (s^4 / delta^2 - s^2) [N*s/m], eq. (15) of the
+# quartic paper; negative values inject energy.
+float64 damping
+# Quartic amplitude delta [m].
+float64 amplitude
+# Energy regulation gain epsilon [1/m^2].
+float64 energy_regulation
+
+# Commanded forward speed [m/s].
+float64 commanded_speed
+# Forward speed at the last apex [m/s].
+float64 last_apex_speed
