@@ -526,7 +526,8 @@ fn python_with(test: &str, modules: &str) -> Option<PathBuf> {
     if std::env::var("QG_REQUIRE_PEERS").is_ok_and(|v| v == "1") {
         panic!("{msg}, and QG_REQUIRE_PEERS=1");
     }
-    eprintln!("{msg}");
+    // Straight to stderr, past the test harness capture, so a skip is seen.
+    let _ = writeln!(std::io::stderr(), "{msg}");
     None
 }
 
@@ -903,6 +904,15 @@ fn known_jazzy_type_hashes() {
     ] {
         assert_eq!(typehash::rihs01(name).unwrap(), hash, "{name}");
     }
+    // Ours, pinned: a change here is an interface change of the package (update deliberately).
+    assert_eq!(
+        GaitState::type_hash().unwrap(),
+        "RIHS01_77bcccc30a6ab4dad9eeb3c2ec265bf66137a90499d00ea13aeeb175f6f7bb4f"
+    );
+    assert_eq!(
+        GaitEvent::type_hash().unwrap(),
+        "RIHS01_383a992b190eeafa12d45accf72a8ce93e5d460b1fa28c4159d245848570569a"
+    );
     assert_eq!(
         Header::type_hash().unwrap(),
         typehash::rihs01("std_msgs/Header").unwrap()
