@@ -19,3 +19,4 @@ pub mod params;
 pub mod config;
 pub mod cli;
 pub mod sim;
+pub mod ros;
