@@ -1,0 +1,34 @@
+//! Offline throughput: strides (apex to apex) per second for the marathon model at the test
+//! tolerance, and the marathon fixed point by Newton shooting.
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use quartic_gait::analysis::fixed_point;
+use quartic_gait::integrate::Tolerance;
+use quartic_gait::model::running::RunningParams;
+use quartic_gait::sim::RunningSim;
+
+fn strides(c: &mut Criterion) {
+    let p = RunningParams::marathon();
+    let lc = fixed_point(p, None).expect("marathon limit cycle");
+    let mut g = c.benchmark_group("marathon");
+    g.throughput(Throughput::Elements(100));
+    g.bench_function("100 strides, Tolerance::DEFAULT", |b| {
+        b.iter(|| {
+            let mut sim =
+                RunningSim::at_apex(p, 0.0, lc.fixed_point[1], lc.apex_height, Tolerance::DEFAULT)
+                    .expect("start");
+            for _ in 0..100 {
+                sim.next_apex(&mut ()).expect("stride");
+            }
+            sim.t()
+        })
+    });
+    g.throughput(Throughput::Elements(1));
+    g.bench_function("fixed point (Newton shooting)", |b| {
+        b.iter(|| fixed_point(p, Some((5.46, 0.92))).expect("fixed point"))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, strides);
+criterion_main!(benches);
