@@ -7,15 +7,22 @@ use quartic_gait::sim::{EventBuffer, RunningSim};
 use std::time::Instant;
 
 fn main() {
-    let mut sim = RunningSim::at_apex(RunningParams::marathon(), 0.0, 5.46, 0.92, Tolerance::DEFAULT)
-        .expect("start");
+    let mut sim = RunningSim::at_apex(
+        RunningParams::marathon(),
+        0.0,
+        5.46,
+        0.92,
+        Tolerance::DEFAULT,
+    )
+    .expect("start");
     let mut events = EventBuffer::<16>::default();
     let n = 200_000usize;
     let mut ns = Vec::with_capacity(n);
     for k in 1..=n {
         events.clear();
         let t0 = Instant::now();
-        sim.advance_to(k as f64 * 1e-3, &mut events).expect("advance");
+        sim.advance_to(k as f64 * 1e-3, &mut events)
+            .expect("advance");
         let s = std::hint::black_box(sim.sample());
         ns.push(t0.elapsed().as_nanos() as u64);
         std::hint::black_box(s);

@@ -14,9 +14,14 @@ fn strides(c: &mut Criterion) {
     g.throughput(Throughput::Elements(100));
     g.bench_function("100 strides, Tolerance::DEFAULT", |b| {
         b.iter(|| {
-            let mut sim =
-                RunningSim::at_apex(p, 0.0, lc.fixed_point[1], lc.apex_height, Tolerance::DEFAULT)
-                    .expect("start");
+            let mut sim = RunningSim::at_apex(
+                p,
+                0.0,
+                lc.fixed_point[1],
+                lc.apex_height,
+                Tolerance::DEFAULT,
+            )
+            .expect("start");
             for _ in 0..100 {
                 sim.next_apex(&mut ()).expect("stride");
             }

@@ -69,12 +69,19 @@ pub fn layered(
     overrides: &[(String, crate::params::ParameterValue)],
     node_fqn: &str,
 ) -> Result<ParameterSet, ConfigError> {
-    Ok(ParameterSet::from_sources(default_parameters()?, files, overrides, node_fqn)?)
+    Ok(ParameterSet::from_sources(
+        default_parameters()?,
+        files,
+        overrides,
+        node_fqn,
+    )?)
 }
 
 /// Reads a double parameter (integers accepted, as users write `stiffness: 9824`).
 pub fn get_f64(set: &ParameterSet, name: &str) -> Result<Option<(f64, Origin)>, ConfigError> {
-    let Some(p) = set.get(name) else { return Ok(None) };
+    let Some(p) = set.get(name) else {
+        return Ok(None);
+    };
     match p.value.as_f64() {
         Some(v) => Ok(Some((v, p.origin.clone()))),
         None => Err(ConfigError::WrongType {
@@ -88,7 +95,10 @@ pub fn get_f64(set: &ParameterSet, name: &str) -> Result<Option<(f64, Origin)>, 
 
 /// The running-model parameters of a set; every name must be one of `known` (the model's
 /// [`PARAMETER_NAMES`] plus those of the caller, e.g. the node's `rate_hz`).
-pub fn running_params(set: &ParameterSet, extra_known: &[&str]) -> Result<RunningParams, ConfigError> {
+pub fn running_params(
+    set: &ParameterSet,
+    extra_known: &[&str],
+) -> Result<RunningParams, ConfigError> {
     let known: Vec<&str> = PARAMETER_NAMES.iter().chain(extra_known).copied().collect();
     if let Some(p) = set.unknown(&known).first() {
         return Err(ConfigError::Unknown {

@@ -12,11 +12,11 @@
 #![forbid(unsafe_code)]
 
 pub mod analysis;
+pub mod cli;
+pub mod config;
 pub mod integrate;
 pub mod math;
 pub mod model;
 pub mod params;
-pub mod config;
-pub mod cli;
-pub mod sim;
 pub mod ros;
+pub mod sim;

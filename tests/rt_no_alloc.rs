@@ -26,8 +26,14 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn realtime_advance_does_not_allocate() {
-    let mut sim =
-        RunningSim::at_apex(RunningParams::marathon(), 0.0, 5.46, 0.92, Tolerance::DEFAULT).unwrap();
+    let mut sim = RunningSim::at_apex(
+        RunningParams::marathon(),
+        0.0,
+        5.46,
+        0.92,
+        Tolerance::DEFAULT,
+    )
+    .unwrap();
     let mut events = EventBuffer::<16>::default();
     // A new δ mid-run is part of the real-time path too.
     let p2 = RunningParams::marathon().with_amplitude(0.1247).unwrap();

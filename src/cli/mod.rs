@@ -16,7 +16,11 @@ use std::path::PathBuf;
 
 /// Command-line interface of `quartic_gait`.
 #[derive(Parser, Debug)]
-#[command(name = "quartic_gait", version, about = "Design, analyse and simulate the quartic running model")]
+#[command(
+    name = "quartic_gait",
+    version,
+    about = "Design, analyse and simulate the quartic running model"
+)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
@@ -52,7 +56,11 @@ fn parse_param_override(s: &str) -> Result<(String, ParameterValue), String> {
 impl ParamArgs {
     /// The validated model parameters.
     pub fn running_params(&self) -> Result<RunningParams, ConfigError> {
-        let set = config::layered(&self.params_file, &self.param, &format!("/{}", config::NODE_NAME))?;
+        let set = config::layered(
+            &self.params_file,
+            &self.param,
+            &format!("/{}", config::NODE_NAME),
+        )?;
         config::running_params(&set, &[])
     }
 }
@@ -241,7 +249,13 @@ fn limit_cycle(a: LimitCycleArgs, out: &mut dyn Write) -> Result<(), Box<dyn std
             if x0[0] != 0.0 || x0[2] != 0.0 {
                 return Err("--iterate-from is a touchdown state: x and y are measured from the touchdown and must be 0".into());
             }
-            Some(iterate_from_touchdown(p, Vec2::new(x0[1], x0[3]), a.tol, a.max_strides, Tolerance::DEFAULT)?)
+            Some(iterate_from_touchdown(
+                p,
+                Vec2::new(x0[1], x0[3]),
+                a.tol,
+                a.max_strides,
+                Tolerance::DEFAULT,
+            )?)
         }
         None => None,
     };
@@ -254,11 +268,18 @@ fn limit_cycle(a: LimitCycleArgs, out: &mut dyn Write) -> Result<(), Box<dyn std
         obj.insert("stopping_error".into(), json!(c.error));
     }
     if a.json {
-        writeln!(out, "{}", serde_json::to_string_pretty(&Value::Object(obj))?)?;
+        writeln!(
+            out,
+            "{}",
+            serde_json::to_string_pretty(&Value::Object(obj))?
+        )?;
         return Ok(());
     }
     let m = &lc.metrics;
-    writeln!(out, "Limit cycle of the quartic running model (fixed point of the apex map, §V)")?;
+    writeln!(
+        out,
+        "Limit cycle of the quartic running model (fixed point of the apex map, §V)"
+    )?;
     writeln!(
         out,
         "  parameters: m = {} kg, ℓ0 = {} m, k = {} N/m, ε = {} 1/m², δ = {} m, μ = {}, g = {} m/s²",
@@ -282,12 +303,22 @@ fn limit_cycle(a: LimitCycleArgs, out: &mut dyn Write) -> Result<(), Box<dyn std
     for (k, v) in rows {
         writeln!(out, "  {k:<18} {v:>10}")?;
     }
-    writeln!(out, "  Newton residual ‖F‖ = {:.1e} after {} iterations", lc.residual, lc.newton_iterations)?;
+    writeln!(
+        out,
+        "  Newton residual ‖F‖ = {:.1e} after {} iterations",
+        lc.residual, lc.newton_iterations
+    )?;
     if let Some(c) = iterated {
         writeln!(
             out,
             "  iterated from the touchdown state: k = {} strides to ‖X_k − X_k−1‖ < {:e}; X_k = ({:.4}, {:.4}, {:.4}, {:.4}), T_k = {:.2} ms",
-            c.strides, a.tol, c.state[0], c.state[1], c.state[2], c.state[3], c.period * 1e3
+            c.strides,
+            a.tol,
+            c.state[0],
+            c.state[1],
+            c.state[2],
+            c.state[3],
+            c.period * 1e3
         )?;
     }
     Ok(())
@@ -302,14 +333,24 @@ fn simulate(a: SimulateArgs, out: &mut dyn Write) -> Result<(), Box<dyn std::err
         return Err("--strides must be at least 1".into());
     }
     let lc = fixed_point(p, None)?;
-    let mut sim = RunningSim::at_apex(p, 0.0, lc.fixed_point[1], lc.apex_height, Tolerance::DEFAULT)?;
+    let mut sim = RunningSim::at_apex(
+        p,
+        0.0,
+        lc.fixed_point[1],
+        lc.apex_height,
+        Tolerance::DEFAULT,
+    )?;
     let mut w: Box<dyn Write> = if a.csv.as_os_str() == "-" {
         Box::new(std::io::BufWriter::new(out))
     } else {
-        let f = std::fs::File::create(&a.csv).map_err(|e| format!("cannot create {}: {e}", a.csv.display()))?;
+        let f = std::fs::File::create(&a.csv)
+            .map_err(|e| format!("cannot create {}: {e}", a.csv.display()))?;
         Box::new(std::io::BufWriter::new(f))
     };
-    writeln!(w, "t,row,phase,stride,x,xdot,y,ydot,foot_x,foot_y,s,sdot,fx,fy")?;
+    writeln!(
+        w,
+        "t,row,phase,stride,x,xdot,y,ydot,foot_x,foot_y,s,sdot,fx,fy"
+    )?;
     let mut apexes = 0;
     let mut k: u64 = 0;
     let mut events = Vec::with_capacity(8);
@@ -320,7 +361,10 @@ fn simulate(a: SimulateArgs, out: &mut dyn Write) -> Result<(), Box<dyn std::err
         sim.advance_to(k as f64 * a.dt, &mut events)?;
         for e in &events {
             let name = event_name(e.kind);
-            let phase = if matches!(e.kind, EventKind::Touchdown | EventKind::MaxCompression | EventKind::PeakForce) {
+            let phase = if matches!(
+                e.kind,
+                EventKind::Touchdown | EventKind::MaxCompression | EventKind::PeakForce
+            ) {
                 Phase::Stance
             } else {
                 Phase::Flight
