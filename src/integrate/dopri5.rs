@@ -10,7 +10,7 @@
 //! - E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I*, 2nd ed.,
 //!   §II.4 (step-size control, starting step) and §II.6 (dense output of DOPRI5).
 
-use super::IntegrateError;
+use super::{DenseIntegrator, IntegrateError};
 use crate::math::Vector;
 use crate::model::VectorField;
 
@@ -318,6 +318,36 @@ impl<const N: usize> DormandPrince54<N> {
         self.t = t;
         self.x = x;
         x
+    }
+}
+
+impl<const N: usize> DenseIntegrator<N> for DormandPrince54<N> {
+    fn init<S: VectorField<N>>(&mut self, sys: &S, t0: f64, x0: Vector<N>) {
+        DormandPrince54::init(self, sys, t0, x0)
+    }
+    fn step<S: VectorField<N>>(&mut self, sys: &S, t_end: f64) -> Result<(), IntegrateError> {
+        DormandPrince54::step(self, sys, t_end)
+    }
+    fn t(&self) -> f64 {
+        self.t
+    }
+    fn t_prev(&self) -> f64 {
+        self.t_prev
+    }
+    fn x(&self) -> &Vector<N> {
+        &self.x
+    }
+    fn interpolate(&self, t: f64) -> Vector<N> {
+        DormandPrince54::interpolate(self, t)
+    }
+    fn rewind_to(&mut self, t: f64) -> Vector<N> {
+        DormandPrince54::rewind_to(self, t)
+    }
+    fn last_step(&self) -> (f64, f64) {
+        DormandPrince54::last_step(self)
+    }
+    fn stats(&self) -> Stats {
+        self.stats
     }
 }
 

@@ -1,19 +1,48 @@
-//! Integrators for hybrid systems: an adaptive Dormand–Prince 5(4) method with dense output,
-//! and guard location by root finding on that dense output.
+//! Integrators for hybrid systems: adaptive Dormand–Prince methods with dense output — 5(4)
+//! ([`DormandPrince54`]) and 8(5,3) ([`DormandPrince853`]) — and guard location by root finding
+//! on that dense output.
 //!
 //! [`advance`] takes integrator steps towards a target time and stops at the first guard
-//! crossing in the guard's direction. Each step is scanned on [`SCAN_POINTS`] sub-intervals of
-//! its dense output, so two crossings inside one step are not missed (unless closer together
-//! than a sub-interval); the crossing is then located by Brent's method on the interpolant to
-//! machine precision. The same driver serves the offline mode (target = ∞) and the real-time
-//! mode (target = t + dt, landing exactly on it).
+//! crossing in the guard's direction; it works with any [`DenseIntegrator`]. Each step is scanned
+//! on [`SCAN_POINTS`] sub-intervals of its dense output, so two crossings inside one step are not
+//! missed (unless closer together than a sub-interval); the crossing is then located by Brent's
+//! method on the interpolant to machine precision. The same driver serves the offline mode
+//! (target = ∞) and the real-time mode (target = t + dt, landing exactly on it).
 
 use crate::math::Vector;
 use crate::model::{Guard, VectorField};
 
+pub mod dop853;
 pub mod dopri5;
 
+pub use dop853::DormandPrince853;
 pub use dopri5::{DormandPrince54, Stats, Tolerance};
+
+/// An adaptive one-step integrator with dense output on its last step: what [`advance`] needs.
+///
+/// After a successful [`step`](Self::step) the solution is at [`t`](Self::t) and
+/// [`interpolate`](Self::interpolate) covers `[t_prev, t]`, exactly at both ends; after
+/// [`rewind_to`](Self::rewind_to) the dense output of that step stays valid.
+pub trait DenseIntegrator<const N: usize> {
+    /// Starts (or restarts after a reset) at (t0, x0).
+    fn init<S: VectorField<N>>(&mut self, sys: &S, t0: f64, x0: Vector<N>);
+    /// Takes one accepted step, ending no later than `t_end` (exactly at `t_end` if reached).
+    fn step<S: VectorField<N>>(&mut self, sys: &S, t_end: f64) -> Result<(), IntegrateError>;
+    /// Current time.
+    fn t(&self) -> f64;
+    /// Start of the last step.
+    fn t_prev(&self) -> f64;
+    /// Current state.
+    fn x(&self) -> &Vector<N>;
+    /// Dense output at `t` in the last accepted step.
+    fn interpolate(&self, t: f64) -> Vector<N>;
+    /// Moves the current point back to `t` in the last step, returning the state there.
+    fn rewind_to(&mut self, t: f64) -> Vector<N>;
+    /// The interval covered by the last accepted step's dense output.
+    fn last_step(&self) -> (f64, f64);
+    /// Work counters.
+    fn stats(&self) -> Stats;
+}
 
 /// Sub-intervals of each step on which guard signs are sampled.
 pub const SCAN_POINTS: usize = 4;
@@ -78,17 +107,34 @@ pub enum Advance<const N: usize> {
     Event(Crossing<N>),
 }
 
+/// Guards whose values at the end of one step are kept as the start values of the next one
+/// (more guards are simply re-evaluated at each step's start).
+const MAX_CACHED_GUARDS: usize = 8;
+
 /// Integrates until `t_end` or the earliest crossing of one of `guards`, whichever is first.
 ///
 /// Crossings are searched on (t_prev, t] of each step; the earliest over all guards wins.
-/// Pass `t_end = f64::INFINITY` for the offline mode.
-pub fn advance<const N: usize, S: VectorField<N>>(
-    ig: &mut DormandPrince54<N>,
+/// Pass `t_end = f64::INFINITY` for the offline mode. Works with any [`DenseIntegrator`]
+/// ([`DormandPrince54`], [`DormandPrince853`]).
+pub fn advance<const N: usize, I: DenseIntegrator<N>, S: VectorField<N>>(
+    ig: &mut I,
     sys: &S,
     guards: &[&dyn Guard<N>],
     t_end: f64,
     max_steps: usize,
 ) -> Result<Advance<N>, IntegrateError> {
+    if ig.t() >= t_end {
+        return Ok(Advance::Reached);
+    }
+    // Guard values at the start of the current step: those at the end of the previous step
+    // (same time, same state), so each guard is evaluated once per sample point.
+    let mut start = [0.0; MAX_CACHED_GUARDS];
+    let cache = guards.len() <= MAX_CACHED_GUARDS;
+    if cache {
+        for (v, g) in start.iter_mut().zip(guards) {
+            *v = g.value(ig.t(), ig.x());
+        }
+    }
     for _ in 0..max_steps {
         if ig.t() >= t_end {
             return Ok(Advance::Reached);
@@ -96,7 +142,15 @@ pub fn advance<const N: usize, S: VectorField<N>>(
         let t0 = ig.t();
         let x0 = *ig.x();
         ig.step(sys, t_end)?;
-        if let Some(c) = earliest_crossing(ig, guards, t0, &x0)? {
+        if guards.is_empty() {
+            continue;
+        }
+        let start = if cache {
+            Some(&mut start[..guards.len()])
+        } else {
+            None
+        };
+        if let Some(c) = earliest_crossing(ig, guards, t0, &x0, start)? {
             ig.rewind_to(c.t);
             return Ok(Advance::Event(c));
         }
@@ -105,33 +159,45 @@ pub fn advance<const N: usize, S: VectorField<N>>(
 }
 
 /// Scans the last step for the earliest guard crossing.
-fn earliest_crossing<const N: usize>(
-    ig: &DormandPrince54<N>,
+///
+/// The sample states (the step's ends and its `SCAN_POINTS − 1` interior points on the dense
+/// output) are computed once and shared by all guards. `start` holds the guards' values at
+/// (t0, x0) if known; when no crossing is found it is overwritten with their values at the
+/// step's end, the next step's start.
+fn earliest_crossing<const N: usize, I: DenseIntegrator<N>>(
+    ig: &I,
     guards: &[&dyn Guard<N>],
     t0: f64,
     x0: &Vector<N>,
+    mut start: Option<&mut [f64]>,
 ) -> Result<Option<Crossing<N>>, IntegrateError> {
     let t1 = ig.t();
+    let mut ts = [t1; SCAN_POINTS + 1];
+    let mut xs = [*ig.x(); SCAN_POINTS + 1];
+    ts[0] = t0;
+    xs[0] = *x0;
+    for k in 1..SCAN_POINTS {
+        ts[k] = t0 + (t1 - t0) * k as f64 / SCAN_POINTS as f64;
+        xs[k] = ig.interpolate(ts[k]);
+    }
     let mut best: Option<Crossing<N>> = None;
     for (gi, g) in guards.iter().enumerate() {
         let dir = g.direction();
-        let mut ta = t0;
-        let mut ga = g.value(t0, x0);
+        let mut ga = match &start {
+            Some(v) => v[gi],
+            None => g.value(t0, x0),
+        };
         for k in 1..=SCAN_POINTS {
-            let tb = if k == SCAN_POINTS {
-                t1
-            } else {
-                t0 + (t1 - t0) * k as f64 / SCAN_POINTS as f64
-            };
+            let (ta, tb) = (ts[k - 1], ts[k]);
             if best.is_some_and(|b| b.t <= ta) {
                 break;
             }
-            let xb = if k == SCAN_POINTS {
-                *ig.x()
-            } else {
-                ig.interpolate(tb)
-            };
-            let gb = g.value(tb, &xb);
+            let gb = g.value(tb, &xs[k]);
+            if k == SCAN_POINTS
+                && let Some(v) = start.as_deref_mut()
+            {
+                v[gi] = gb;
+            }
             if dir.fires(ga, gb) {
                 let root =
                     crate::math::roots::brent(|t| g.value(t, &ig.interpolate(t)), ta, tb, ga, gb)
@@ -151,7 +217,6 @@ fn earliest_crossing<const N: usize>(
                 }
                 break;
             }
-            ta = tb;
             ga = gb;
         }
     }
@@ -170,80 +235,166 @@ mod tests {
         }
     }
 
-    #[test]
-    fn locates_a_crossing_to_machine_precision_on_the_dense_output() {
-        let mut ig = DormandPrince54::<2>::new(Tolerance::DEFAULT);
-        ig.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
-        let g = FnGuard {
-            g: |_t: f64, x: &Vector<2>| x[0],
-            direction: Dir::PositiveToNonPositive,
+    /// The event-location tests, run for each integrator.
+    macro_rules! event_location_tests {
+        ($name:ident, $ty:ident) => {
+            mod $name {
+                use super::*;
+                type Ig = $ty<2>;
+
+                #[test]
+                fn locates_a_crossing_to_machine_precision_on_the_dense_output() {
+                    let mut ig = Ig::new(Tolerance::DEFAULT);
+                    ig.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
+                    let g = FnGuard {
+                        g: |_t: f64, x: &Vector<2>| x[0],
+                        direction: Dir::PositiveToNonPositive,
+                    };
+                    let Advance::Event(c) =
+                        advance(&mut ig, &Harmonic, &[&g], f64::INFINITY, 10_000).unwrap()
+                    else {
+                        panic!("no event");
+                    };
+                    assert!((c.t - std::f64::consts::FRAC_PI_2).abs() < 1e-10, "{}", c.t);
+                    // On the interpolant itself the root is exact to a few ulps.
+                    assert!(ig.interpolate(c.t)[0].abs() < 1e-15);
+                }
+
+                #[test]
+                fn respects_the_direction() {
+                    let mut ig = Ig::new(Tolerance::DEFAULT);
+                    ig.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
+                    // x = cos t rises through zero first at 3π/2.
+                    let g = FnGuard {
+                        g: |_t: f64, x: &Vector<2>| x[0],
+                        direction: Dir::NegativeToNonNegative,
+                    };
+                    let Advance::Event(c) =
+                        advance(&mut ig, &Harmonic, &[&g], f64::INFINITY, 10_000).unwrap()
+                    else {
+                        panic!("no event");
+                    };
+                    assert!((c.t - 1.5 * std::f64::consts::PI).abs() < 1e-10);
+                }
+
+                #[test]
+                fn finds_two_crossings_inside_one_step() {
+                    // A guard that crosses down and back up inside one large step: the oscillator
+                    // forced to take a step of 1.0 s covering both zeros of cos t − cos 0.3.
+                    let mut ig = Ig::new(Tolerance {
+                        rtol: 0.1,
+                        atol: 0.1,
+                    });
+                    ig.set_initial_step(1.0);
+                    ig.init(
+                        &Harmonic,
+                        -0.5,
+                        Vector::<2>::new(0.5f64.cos(), 0.5f64.sin()),
+                    );
+                    let c03 = 0.3f64.cos();
+                    let g = FnGuard {
+                        g: move |_t: f64, x: &Vector<2>| x[0] - c03,
+                        direction: Dir::NegativeToNonNegative,
+                    };
+                    let Advance::Event(c) =
+                        advance(&mut ig, &Harmonic, &[&g], f64::INFINITY, 10_000).unwrap()
+                    else {
+                        panic!("no event");
+                    };
+                    // One step covers both zeros (−0.3 up, +0.3 down), and both ends are below the guard.
+                    assert_eq!(ig.last_step(), (-0.5, 0.5));
+                    assert!((c.t + 0.3).abs() < 1e-3, "{}", c.t);
+                }
+
+                #[test]
+                fn reaches_the_target_exactly() {
+                    let mut ig = Ig::new(Tolerance::DEFAULT);
+                    ig.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
+                    let mut t = 0.0;
+                    for _ in 0..1000 {
+                        t += 1e-3;
+                        assert_eq!(
+                            advance(&mut ig, &Harmonic, &[], t, 100).unwrap(),
+                            Advance::Reached
+                        );
+                        assert_eq!(ig.t(), t);
+                    }
+                    assert!((ig.x()[0] - 1.0f64.cos()).abs() < 1e-10);
+                }
+            }
         };
-        let Advance::Event(c) = advance(&mut ig, &Harmonic, &[&g], f64::INFINITY, 10_000).unwrap()
-        else {
-            panic!("no event");
-        };
-        assert!((c.t - std::f64::consts::FRAC_PI_2).abs() < 1e-10, "{}", c.t);
-        // On the interpolant itself the root is exact to a few ulps.
-        assert!(ig.interpolate(c.t)[0].abs() < 1e-15);
     }
 
-    #[test]
-    fn respects_the_direction() {
-        let mut ig = DormandPrince54::<2>::new(Tolerance::DEFAULT);
-        ig.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
-        // x = cos t rises through zero first at 3π/2.
-        let g = FnGuard {
-            g: |_t: f64, x: &Vector<2>| x[0],
-            direction: Dir::NegativeToNonNegative,
-        };
-        let Advance::Event(c) = advance(&mut ig, &Harmonic, &[&g], f64::INFINITY, 10_000).unwrap()
-        else {
-            panic!("no event");
-        };
-        assert!((c.t - 1.5 * std::f64::consts::PI).abs() < 1e-10);
-    }
+    event_location_tests!(dopri5, DormandPrince54);
+    event_location_tests!(dop853, DormandPrince853);
 
     #[test]
-    fn finds_two_crossings_inside_one_step() {
-        // A guard that crosses down and back up inside one large step: g = (x − 0.9)·… with the
-        // oscillator forced to take a step of 1.0 s covering both zeros of cos t − cos 0.3.
-        let mut ig = DormandPrince54::<2>::new(Tolerance {
-            rtol: 0.1,
-            atol: 0.1,
-        });
-        ig.set_initial_step(1.0);
-        ig.init(
-            &Harmonic,
-            -0.5,
-            Vector::<2>::new(0.5f64.cos(), 0.5f64.sin()),
-        );
-        let c03 = 0.3f64.cos();
-        let g = FnGuard {
-            g: move |_t: f64, x: &Vector<2>| x[0] - c03,
-            direction: Dir::NegativeToNonNegative,
-        };
-        let Advance::Event(c) = advance(&mut ig, &Harmonic, &[&g], f64::INFINITY, 10_000).unwrap()
-        else {
-            panic!("no event");
-        };
-        // One step covers both zeros (−0.3 up, +0.3 down), and both ends are below the guard.
-        assert_eq!(ig.last_step(), (-0.5, 0.5));
-        assert!((c.t + 0.3).abs() < 1e-3, "{}", c.t);
-    }
-
-    #[test]
-    fn reaches_the_target_exactly() {
-        let mut ig = DormandPrince54::<2>::new(Tolerance::DEFAULT);
-        ig.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
-        let mut t = 0.0;
-        for _ in 0..1000 {
-            t += 1e-3;
-            assert_eq!(
-                advance(&mut ig, &Harmonic, &[], t, 100).unwrap(),
-                Advance::Reached
+    fn shared_samples_find_crossings_of_several_guards_in_one_step() {
+        // Two guards crossing in the same step: the earliest wins, whatever the guard order,
+        // and both methods agree on it to the dense-output accuracy.
+        for order in [[0usize, 1], [1, 0]] {
+            let g_a = FnGuard {
+                g: |_t: f64, x: &Vector<2>| x[0] - 0.5,
+                direction: Dir::PositiveToNonPositive,
+            };
+            let g_b = FnGuard {
+                g: |_t: f64, x: &Vector<2>| x[0] - 0.4,
+                direction: Dir::PositiveToNonPositive,
+            };
+            let both: [&dyn Guard<2>; 2] = [&g_a, &g_b];
+            let guards = [both[order[0]], both[order[1]]];
+            let tol = Tolerance {
+                rtol: 1e-12,
+                atol: 1e-12,
+            };
+            let mut ig5 = DormandPrince54::<2>::new(tol);
+            let mut ig8 = DormandPrince853::<2>::new(tol);
+            ig5.set_initial_step(1.5);
+            ig8.set_initial_step(1.5);
+            ig5.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
+            ig8.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
+            let Advance::Event(c8) =
+                advance(&mut ig8, &Harmonic, &guards, f64::INFINITY, 10_000).unwrap()
+            else {
+                panic!("no event");
+            };
+            let Advance::Event(c5) =
+                advance(&mut ig5, &Harmonic, &guards, f64::INFINITY, 10_000).unwrap()
+            else {
+                panic!("no event");
+            };
+            // cos t = 0.5 at t = π/3 comes before cos t = 0.4.
+            assert_eq!(c8.guard, order.iter().position(|&o| o == 0).unwrap());
+            assert_eq!(c5.guard, c8.guard);
+            assert!(
+                (c8.t - std::f64::consts::FRAC_PI_3).abs() < 1e-11,
+                "{}",
+                c8.t
             );
-            assert_eq!(ig.t(), t);
+            assert!((c5.t - c8.t).abs() < 1e-9);
+            assert_eq!(ig8.t(), c8.t);
         }
-        assert!((ig.x()[0] - 1.0f64.cos()).abs() < 1e-10);
+    }
+
+    #[test]
+    fn an_event_at_the_end_of_a_step_fires_once() {
+        // The guard t − 1 = 0 is met exactly at the end of a step landing on t_end = 1: it
+        // fires there ((t_prev, t] includes t), and not again from the next step's start.
+        let g = FnGuard {
+            g: |t: f64, _x: &Vector<2>| t - 1.0,
+            direction: Dir::NegativeToNonNegative,
+        };
+        let mut ig = DormandPrince853::<2>::new(Tolerance::DEFAULT);
+        ig.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
+        let Advance::Event(c) = advance(&mut ig, &Harmonic, &[&g], 1.0, 10_000).unwrap() else {
+            panic!("no event");
+        };
+        assert_eq!(c.t, 1.0);
+        assert_eq!(c.x, *ig.x());
+        ig.init(&Harmonic, c.t, c.x);
+        assert_eq!(
+            advance(&mut ig, &Harmonic, &[&g], 2.0, 10_000).unwrap(),
+            Advance::Reached
+        );
     }
 }
