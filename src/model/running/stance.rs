@@ -57,15 +57,50 @@ pub fn leg_force(params: &RunningParams, compression: f64, compression_rate: f64
 }
 
 /// The stance vector field of eq. (14): m·p̈ = f − m·g, with f of eq. (15) about a fixed foot.
+///
+/// Built by [`Stance::new`], which precomputes the per-stance constants of eq. (15) divided by
+/// the mass (ω·ε, 1/δ², ω² = k/m) so that an evaluation costs one square root and no `powf`.
 #[derive(Clone, Copy, Debug)]
 pub struct Stance<'a> {
     /// Model parameters.
     pub params: &'a RunningParams,
     /// Contact point p_χ fixed at touchdown.
     pub foot: Vec2,
+    /// ω·ε = (m·ω·ε)/m, the damping coefficient of eq. (15) per unit mass [1/(m²·s)].
+    damping_per_mass: f64,
+    /// 1/δ² [1/m²].
+    inv_amplitude2: f64,
+    /// ω² = k/m, the stiffness per unit mass [1/s²].
+    stiffness_per_mass: f64,
 }
 
-impl Stance<'_> {
+impl<'a> Stance<'a> {
+    /// The stance about the contact point `foot` with the parameters `params`.
+    pub fn new(params: &'a RunningParams, foot: Vec2) -> Self {
+        Self {
+            params,
+            foot,
+            damping_per_mass: params.omega() * params.energy_regulation,
+            inv_amplitude2: 1.0 / (params.amplitude * params.amplitude),
+            stiffness_per_mass: params.stiffness / params.mass,
+        }
+    }
+
+    /// h(s)/ε = s⁴/δ² − s², the quartic energy function without ε (Fig. 1), with 1/δ² precomputed.
+    #[inline]
+    fn quartic(&self, s: f64) -> f64 {
+        let s2 = s * s;
+        s2 * s2 * self.inv_amplitude2 - s2
+    }
+
+    /// The leg-force magnitude of eq. (15) divided by m:
+    /// F/m = ω·ε·(s⁴/δ² − s²)·ṡ + ω²·s [m/s²].
+    #[inline]
+    fn force_per_mass(&self, compression: f64, compression_rate: f64) -> f64 {
+        self.damping_per_mass * self.quartic(compression) * compression_rate
+            + self.stiffness_per_mass * compression
+    }
+
     /// The leg force vector f on the centre of mass [N].
     #[inline]
     pub fn force(&self, x: &Vector<4>) -> Vec2 {
@@ -78,23 +113,24 @@ impl Stance<'_> {
         let p = self.params;
         let leg = LegKinematics::new(p, &self.foot, x);
         let (s, sd) = (leg.compression, leg.compression_rate);
-        let f = leg_force(p, s, sd);
-        let w = p.omega();
-        let d2 = p.amplitude * p.amplitude;
-        let h = quartic(p.amplitude, s);
-        let dh = 4.0 * s * s * s / d2 - 2.0 * s;
+        let f_m = self.force_per_mass(s, sd);
+        let h = self.quartic(s);
+        let dh = 4.0 * s * s * s * self.inv_amplitude2 - 2.0 * s;
         // s̈ = −(|v|² − ṡ²)/ℓ − ûᵀa, with ûᵀa = F/m − g·û_y.
         let v2 = x[1] * x[1] + x[3] * x[3];
-        let u_a = f / p.mass - p.gravity * leg.direction.y;
+        let u_a = f_m - p.gravity * leg.direction.y;
         let sdd = -(v2 - sd * sd) / leg.length - u_a;
-        p.stiffness * sd + p.mass * w * p.energy_regulation * (dh * sd * sd + h * sdd)
+        // dF/dt = k·ṡ + m·ω·ε·(h'(s)·ṡ² + h(s)·s̈).
+        p.stiffness * sd + p.mass * self.damping_per_mass * (dh * sd * sd + h * sdd)
     }
 }
 
 impl VectorField<4> for Stance<'_> {
     #[inline]
     fn rhs(&self, _t: f64, x: &Vector<4>) -> Vector<4> {
-        let a = self.force(x) / self.params.mass;
+        // p̈ = (F/m)·û − g, eq. (14) divided by m.
+        let leg = LegKinematics::new(self.params, &self.foot, x);
+        let a = leg.direction * self.force_per_mass(leg.compression, leg.compression_rate);
         Vector::<4>::new(x[1], a.x, x[3], a.y - self.params.gravity)
     }
 }
