@@ -43,12 +43,9 @@ fn leg_force_is_zero_at_touchdown_and_liftoff() {
         };
         if matches!(e.kind, EventKind::Touchdown | EventKind::Liftoff) {
             // Evaluate the stance force at the event state with the stance's contact point.
-            let f = quartic_gait::model::running::Stance {
-                params: sim.params(),
-                foot: sim.stance().foot,
-            }
-            .force(&e.x)
-            .norm();
+            let f = quartic_gait::model::running::Stance::new(sim.params(), sim.stance().foot)
+                .force(&e.x)
+                .norm();
             assert!(f < 1e-6, "{:?}: |f| = {f} N", e.kind);
             seen += 1;
         }
