@@ -2,7 +2,9 @@
 //! convergence protocol, and Newton shooting for its fixed point.
 
 pub mod apex_map;
+pub mod floquet;
 pub mod oscillation;
+pub mod saltation;
 
 pub use apex_map::{
     ApexMap, Convergence, LimitCycle, StrideMetrics, fixed_point, iterate_from_touchdown,
@@ -46,6 +48,9 @@ pub enum AnalysisError {
         /// Apex height of the iterate [m].
         height: f64,
     },
+    /// The stability analysis failed (grazing contact, missing crossing).
+    #[error(transparent)]
+    Saltation(#[from] saltation::SaltationError),
     /// No start led to a periodic orbit.
     #[error("no periodic orbit found for these parameters from any start ({0})")]
     NoPeriodicOrbit(SimError),

@@ -21,6 +21,12 @@ pub trait VectorField<const N: usize> {
     fn rhs(&self, t: f64, x: &Vector<N>) -> Vector<N>;
 }
 
+/// A vector field with its Jacobian f_x (for the variational equation Φ̇ = f_x Φ).
+pub trait Linearization<const N: usize>: VectorField<N> {
+    /// ∂f/∂x at (t, x).
+    fn dfdx(&self, t: f64, x: &Vector<N>) -> crate::math::Matrix<N>;
+}
+
 /// The direction in which a guard fires (Drake's `WitnessFunctionDirection`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Crossing {

@@ -3,8 +3,10 @@
 //! State x = (x, ẋ, y, ẏ) of the centre of mass in the world (x forward, y up: ROS z).
 
 use super::RunningParams;
+use crate::math::Matrix;
 use crate::math::{Vec2, Vector};
-use crate::model::{Crossing, Guard, VectorField};
+use crate::model::{Crossing, Guard, Linearization, VectorField};
+use nalgebra::Matrix2;
 
 /// Leg geometry in stance (§V): ℓ = ‖p − p_χ‖, û = (p − p_χ)/ℓ, s = ℓ0 − ℓ, ṡ = −ûᵀṗ.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -132,6 +134,42 @@ impl VectorField<4> for Stance<'_> {
         let leg = LegKinematics::new(self.params, &self.foot, x);
         let a = leg.direction * self.force_per_mass(leg.compression, leg.compression_rate);
         Vector::<4>::new(x[1], a.x, x[3], a.y - self.params.gravity)
+    }
+}
+
+impl Linearization<4> for Stance<'_> {
+    /// ∂f/∂x of eq. (14): with ℓ, û, s = ℓ0 − ℓ, ṡ = −ûᵀv and F/m = ω·ε·h(s)·ṡ + ω²·s,
+    /// ∂a/∂p = û(F_s ∂s/∂p + F_ṡ ∂ṡ/∂p)/m + (F/m)(I − ûûᵀ)/ℓ and ∂a/∂v = −(F_ṡ/m)ûûᵀ, where
+    /// ∂s/∂p = −ûᵀ, ∂ṡ/∂p = −vᵀ(I − ûûᵀ)/ℓ.
+    fn dfdx(&self, _t: f64, x: &Vector<4>) -> Matrix<4> {
+        let leg = LegKinematics::new(self.params, &self.foot, x);
+        let (s, sd, l, u) = (
+            leg.compression,
+            leg.compression_rate,
+            leg.length,
+            leg.direction,
+        );
+        let v = Vec2::new(x[1], x[3]);
+        let f_m = self.force_per_mass(s, sd);
+        let dh = 4.0 * s * s * s * self.inv_amplitude2 - 2.0 * s;
+        let fs = self.stiffness_per_mass + self.damping_per_mass * dh * sd; // ∂(F/m)/∂s
+        let fsd = self.damping_per_mass * self.quartic(s); // ∂(F/m)/∂ṡ
+        let proj = Matrix2::identity() - u * u.transpose(); // I − ûûᵀ
+        let ds_dp = -u.transpose();
+        let dsd_dp = -(v.transpose() * proj) / l;
+        let da_dp = u * (ds_dp * fs + dsd_dp * fsd) + proj * (f_m / l);
+        let da_dv = -(u * u.transpose()) * fsd;
+        // State order (x, ẋ, y, ẏ): p = (0, 2), v = (1, 3).
+        let mut j = Matrix::<4>::zeros();
+        j[(0, 1)] = 1.0;
+        j[(2, 3)] = 1.0;
+        for (r, ar) in [(1, 0), (3, 1)] {
+            j[(r, 0)] = da_dp[(ar, 0)];
+            j[(r, 2)] = da_dp[(ar, 1)];
+            j[(r, 1)] = da_dv[(ar, 0)];
+            j[(r, 3)] = da_dv[(ar, 1)];
+        }
+        j
     }
 }
 
