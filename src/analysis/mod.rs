@@ -4,10 +4,12 @@
 pub mod apex_map;
 pub mod floquet;
 pub mod oscillation;
+pub mod regulation;
 pub mod saltation;
 
 pub use apex_map::{
-    ApexMap, Convergence, LimitCycle, StrideMetrics, fixed_point, iterate_from_touchdown,
+    ApexMap, Convergence, LimitCycle, SHOOTING_TOLERANCE, StrideMetrics, fixed_point,
+    iterate_from_touchdown,
 };
 
 use crate::sim::SimError;

@@ -52,7 +52,7 @@ pub fn saltation_matrix<const N: usize, const M: usize>(
 ) -> Result<SMatrix<f64, M, N>, SaltationError> {
     let rate = (guard_gradient * f_minus)[0];
     let scale = guard_gradient.norm() * f_minus.norm();
-    if !(rate.abs() > 1e-12 * scale.max(f64::MIN_POSITIVE)) {
+    if rate.is_nan() || rate.abs() <= 1e-12 * scale.max(f64::MIN_POSITIVE) {
         return Err(SaltationError::Grazing { rate });
     }
     let jump = f_plus - reset_jacobian * f_minus;
