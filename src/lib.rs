@@ -16,4 +16,5 @@ pub mod integrate;
 pub mod math;
 pub mod model;
 pub mod params;
+pub mod ros;
 pub mod sim;
