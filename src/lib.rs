@@ -15,6 +15,9 @@ pub mod analysis;
 pub mod integrate;
 pub mod math;
 pub mod model;
+#[cfg(feature = "ros")]
+pub mod node;
 pub mod params;
 pub mod ros;
+pub mod rt;
 pub mod sim;

@@ -1,0 +1,238 @@
+//! The node's declared parameters: defaults, one validation used at start-up and at run time.
+
+use ros2_client::ParameterValue;
+
+use crate::model::running::{PARAMETER_NAMES, RunningParams};
+use crate::rt::SpeedLimits;
+
+/// Parameters that only take effect at start-up; a run-time change to another value is refused.
+pub const READ_ONLY: [&str; 4] = ["rate_hz", "use_sim_time", "realtime_priority", "lock_memory"];
+
+/// The node's own parameters (besides the model's [`PARAMETER_NAMES`]).
+pub const NODE_PARAMETERS: [&str; 8] = [
+    "rate_hz",
+    "world_frame",
+    "use_sim_time",
+    "min_speed",
+    "max_speed",
+    "realtime_priority",
+    "lock_memory",
+    "publish_tf",
+];
+
+/// Every declared parameter name.
+pub fn declared_names() -> impl Iterator<Item = &'static str> {
+    PARAMETER_NAMES.iter().chain(NODE_PARAMETERS.iter()).copied()
+}
+
+/// The node configuration: model parameters plus the loop and topic settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NodeConfig {
+    /// Model parameters (m, ℓ0, k, ε, δ, μ, g).
+    pub model: RunningParams,
+    /// Loop rate [Hz] (default 1000).
+    pub rate_hz: f64,
+    /// Frame of all published positions (default `odom`).
+    pub world_frame: String,
+    /// Tick on `/clock` (`rosgraph_msgs/msg/Clock`) instead of the steady clock.
+    pub use_sim_time: bool,
+    /// Accepted `cmd_vel.linear.x` range [m/s].
+    pub limits: SpeedLimits,
+    /// SCHED_FIFO priority of the loop thread, 0 = off.
+    pub realtime_priority: u8,
+    /// `mlockall` at start-up.
+    pub lock_memory: bool,
+    /// Publish `/tf` world_frame → `com`.
+    pub publish_tf: bool,
+}
+
+impl Default for NodeConfig {
+    fn default() -> Self {
+        Self {
+            model: RunningParams::marathon(),
+            rate_hz: 1000.0,
+            world_frame: "odom".into(),
+            use_sim_time: false,
+            limits: SpeedLimits {
+                min_speed: 0.5,
+                max_speed: 10.0,
+            },
+            realtime_priority: 0,
+            lock_memory: false,
+            publish_tf: false,
+        }
+    }
+}
+
+fn as_f64(name: &str, v: &ParameterValue) -> Result<f64, String> {
+    match v {
+        ParameterValue::Double(x) => Ok(*x),
+        ParameterValue::Integer(i) => Ok(*i as f64),
+        other => Err(format!("parameter `{name}` must be a double, got {other:?}")),
+    }
+}
+
+fn as_bool(name: &str, v: &ParameterValue) -> Result<bool, String> {
+    match v {
+        ParameterValue::Boolean(b) => Ok(*b),
+        other => Err(format!("parameter `{name}` must be a bool, got {other:?}")),
+    }
+}
+
+impl NodeConfig {
+    /// The current value of every declared parameter, in declaration order.
+    pub fn values(&self) -> Vec<(&'static str, ParameterValue)> {
+        let m = &self.model;
+        let d = ParameterValue::Double;
+        vec![
+            ("mass", d(m.mass)),
+            ("leg_length", d(m.leg_length)),
+            ("stiffness", d(m.stiffness)),
+            ("energy_regulation", d(m.energy_regulation)),
+            ("amplitude", d(m.amplitude)),
+            ("vbla_mu", d(m.vbla_mu)),
+            ("gravity", d(m.gravity)),
+            ("rate_hz", d(self.rate_hz)),
+            (
+                "world_frame",
+                ParameterValue::String(self.world_frame.clone()),
+            ),
+            ("use_sim_time", ParameterValue::Boolean(self.use_sim_time)),
+            ("min_speed", d(self.limits.min_speed)),
+            ("max_speed", d(self.limits.max_speed)),
+            (
+                "realtime_priority",
+                ParameterValue::Integer(i64::from(self.realtime_priority)),
+            ),
+            ("lock_memory", ParameterValue::Boolean(self.lock_memory)),
+            ("publish_tf", ParameterValue::Boolean(self.publish_tf)),
+        ]
+    }
+
+    /// This configuration with `name` set to `value`, validated as a whole (the same check at
+    /// start-up and for `ros2 param set`). The error says why.
+    pub fn with(&self, name: &str, value: &ParameterValue) -> Result<NodeConfig, String> {
+        let mut c = self.clone();
+        let m = &mut c.model;
+        match name {
+            "mass" => m.mass = as_f64(name, value)?,
+            "leg_length" => m.leg_length = as_f64(name, value)?,
+            "stiffness" => m.stiffness = as_f64(name, value)?,
+            "energy_regulation" => m.energy_regulation = as_f64(name, value)?,
+            "amplitude" => m.amplitude = as_f64(name, value)?,
+            "vbla_mu" => m.vbla_mu = as_f64(name, value)?,
+            "gravity" => m.gravity = as_f64(name, value)?,
+            "rate_hz" => c.rate_hz = as_f64(name, value)?,
+            "world_frame" => match value {
+                ParameterValue::String(s) => c.world_frame = s.clone(),
+                other => {
+                    return Err(format!(
+                        "parameter `world_frame` must be a string, got {other:?}"
+                    ));
+                }
+            },
+            "use_sim_time" => c.use_sim_time = as_bool(name, value)?,
+            "min_speed" => c.limits.min_speed = as_f64(name, value)?,
+            "max_speed" => c.limits.max_speed = as_f64(name, value)?,
+            "realtime_priority" => match value {
+                ParameterValue::Integer(i) if (0..=99).contains(i) => {
+                    c.realtime_priority = *i as u8
+                }
+                other => {
+                    return Err(format!(
+                        "parameter `realtime_priority` must be an integer in [0, 99] (0 = off), got {other:?}"
+                    ));
+                }
+            },
+            "lock_memory" => c.lock_memory = as_bool(name, value)?,
+            "publish_tf" => c.publish_tf = as_bool(name, value)?,
+            _ => return Err(format!("unknown parameter `{name}`")),
+        }
+        c.check()?;
+        Ok(c)
+    }
+
+    /// Like [`Self::with`], for a run-time change: read-only parameters must keep their value.
+    pub fn with_at_run_time(
+        &self,
+        name: &str,
+        value: &ParameterValue,
+    ) -> Result<NodeConfig, String> {
+        let c = self.with(name, value)?;
+        if READ_ONLY.contains(&name) && c != *self {
+            return Err(format!(
+                "parameter `{name}` is read-only at run time; restart the node to change it"
+            ));
+        }
+        Ok(c)
+    }
+
+    /// Checks the whole configuration.
+    pub fn check(&self) -> Result<(), String> {
+        self.model.validated().map_err(|e| e.to_string())?;
+        if !(self.rate_hz.is_finite() && self.rate_hz >= 1.0 && self.rate_hz <= 10_000.0) {
+            return Err(format!(
+                "parameter `rate_hz` = {} is invalid: must be in [1, 10000] Hz",
+                self.rate_hz
+            ));
+        }
+        let l = self.limits;
+        if !(l.min_speed.is_finite() && l.min_speed > 0.0) {
+            return Err(format!(
+                "parameter `min_speed` = {} is invalid: must be > 0 m/s",
+                l.min_speed
+            ));
+        }
+        if !(l.max_speed.is_finite() && l.max_speed >= l.min_speed) {
+            return Err(format!(
+                "parameter `max_speed` = {} is invalid: must be finite and ≥ min_speed = {}",
+                l.max_speed, l.min_speed
+            ));
+        }
+        if self.world_frame.is_empty() || self.world_frame.contains(char::is_whitespace) {
+            return Err(format!(
+                "parameter `world_frame` = {:?} is invalid: must be a non-empty frame id without spaces",
+                self.world_frame
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_complete() {
+        let c = NodeConfig::default();
+        assert!(c.check().is_ok());
+        let names: Vec<_> = c.values().iter().map(|(n, _)| *n).collect();
+        assert_eq!(names, declared_names().collect::<Vec<_>>());
+        for (n, v) in c.values() {
+            assert_eq!(c.with(n, &v).as_ref(), Ok(&c), "{n}");
+        }
+    }
+
+    #[test]
+    fn bad_values_say_why() {
+        let c = NodeConfig::default();
+        let e = c.with("amplitude", &ParameterValue::Double(0.01));
+        assert!(e.as_ref().is_err_and(|e| e.contains("α")), "{e:?}");
+        assert!(c.with("rate_hz", &ParameterValue::Double(0.0)).is_err());
+        assert!(c.with("nope", &ParameterValue::Double(0.0)).is_err());
+        assert!(c.with("publish_tf", &ParameterValue::Double(1.0)).is_err());
+        assert!(
+            c.with("max_speed", &ParameterValue::Double(0.1))
+                .is_err_and(|e| e.contains("min_speed"))
+        );
+        assert!(
+            c.with_at_run_time("rate_hz", &ParameterValue::Double(500.0))
+                .is_err_and(|e| e.contains("read-only"))
+        );
+        assert!(
+            c.with_at_run_time("amplitude", &ParameterValue::Double(0.13))
+                .is_ok()
+        );
+    }
+}

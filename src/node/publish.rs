@@ -1,0 +1,485 @@
+//! The publishing thread: drains the loop's queues, converts samples and events to messages,
+//! publishes them, and publishes `/diagnostics` at 1 Hz. All DDS writes happen here.
+
+use std::os::fd::OwnedFd;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use hdrhistogram::Histogram;
+use ros2_client::Publisher;
+use ros2_client::ros2::LogLevel;
+
+use crate::ros::msg::builtin_interfaces::Time;
+use crate::ros::msg::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus, KeyValue};
+use crate::ros::msg::geometry_msgs::{
+    Point, Pose, PoseWithCovariance, Quaternion, Transform, TransformStamped, Twist,
+    TwistWithCovariance, Vector3, Wrench, WrenchStamped,
+};
+use crate::ros::msg::nav_msgs::Odometry;
+use crate::ros::msg::quartic_gait::{GaitEvent, GaitState};
+use crate::ros::msg::std_msgs::Header;
+use crate::ros::msg::tf2_msgs::TFMessage;
+use crate::rt::{EventRecord, RtStats, SimClockFeed, TickRecord};
+use crate::sim::{EventKind, Phase};
+
+use super::{Control, Counters, Logger, lock};
+
+/// Child frame of `com_odom` and `/tf`.
+pub const COM_FRAME: &str = "com";
+
+/// Where stamps start: t = 0 of the loop is this ROS time.
+pub(crate) enum StampOrigin {
+    /// Steady clock: the system time at the loop's origin [ns].
+    Fixed(i64),
+    /// Simulated time: the first `/clock` value.
+    Sim(SimClockFeed),
+}
+
+impl StampOrigin {
+    /// The ROS time of loop time `t` [s]: origin + round(t·1e9) ns.
+    fn stamp(&self, t: f64) -> Option<Time> {
+        let origin = match self {
+            StampOrigin::Fixed(o) => *o,
+            StampOrigin::Sim(feed) => feed.origin_ns()?,
+        };
+        if !t.is_finite() {
+            return None;
+        }
+        let ns = (t * 1e9).round();
+        if ns.abs() > 9.0e18 {
+            return None;
+        }
+        Time::from_nanos(origin.checked_add(ns as i64)?).ok()
+    }
+}
+
+/// The node's publishers.
+pub(crate) struct Publishers {
+    pub leg_force: Publisher<WrenchStamped>,
+    pub com_odom: Publisher<Odometry>,
+    pub gait_state: Publisher<GaitState>,
+    pub gait_events: Publisher<GaitEvent>,
+    pub diagnostics: Publisher<DiagnosticArray>,
+    pub tf: Publisher<TFMessage>,
+}
+
+/// Lateness and compute-time statistics over a window or a whole run.
+pub(crate) struct Timing {
+    /// Wake-up lateness after the deadline, first tick of each wake-up [ns].
+    pub wake: Histogram<u64>,
+    /// Compute-and-hand-off time per tick [ns].
+    pub compute: Histogram<u64>,
+    /// Ticks seen.
+    pub ticks: u64,
+}
+
+impl Timing {
+    fn new() -> Option<Self> {
+        Some(Self {
+            wake: Histogram::new_with_bounds(1, 60_000_000_000, 3).ok()?,
+            compute: Histogram::new_with_bounds(1, 60_000_000_000, 3).ok()?,
+            ticks: 0,
+        })
+    }
+    fn record(&mut self, r: &TickRecord) {
+        if !r.caught_up {
+            self.wake.saturating_record(r.lateness_ns.max(1) as u64);
+        }
+        self.compute.saturating_record(r.compute_ns.max(1));
+        self.ticks += 1;
+    }
+    fn reset(&mut self) {
+        self.wake.reset();
+        self.compute.reset();
+        self.ticks = 0;
+    }
+    fn us(h: &Histogram<u64>, q: f64) -> f64 {
+        if h.is_empty() {
+            0.0
+        } else {
+            h.value_at_quantile(q) as f64 / 1e3
+        }
+    }
+    fn max_us(h: &Histogram<u64>) -> f64 {
+        if h.is_empty() { 0.0 } else { h.max() as f64 / 1e3 }
+    }
+}
+
+/// What the publishing thread reports at exit (the benchmark reads it).
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct Summary {
+    /// Ticks published over the run.
+    pub ticks: u64,
+    /// Steady-clock seconds from the first to the last tick drained.
+    pub elapsed_s: f64,
+    /// Mean tick rate (ticks − 1) / elapsed [Hz].
+    pub mean_rate_hz: f64,
+    /// Whether every tick index from the first to the last was seen (nothing skipped).
+    pub contiguous: bool,
+    /// Wake-up lateness p50 / p99 / max [µs].
+    pub wake_p50_us: f64,
+    /// Wake-up lateness p99 [µs].
+    pub wake_p99_us: f64,
+    /// Wake-up lateness max [µs].
+    pub wake_max_us: f64,
+    /// Compute-and-hand-off time p50 [µs].
+    pub compute_p50_us: f64,
+    /// Compute-and-hand-off time p99 [µs].
+    pub compute_p99_us: f64,
+    /// Overruns (caught-up ticks).
+    pub overruns: u64,
+    /// Samples dropped by the loop's queue.
+    pub sample_drops: u64,
+    /// Events dropped.
+    pub event_drops: u64,
+    /// Rejected commands.
+    pub rejected_commands: u64,
+    /// Faults (falls, model errors).
+    pub faults: u64,
+    /// Publish calls that failed.
+    pub publish_errors: u64,
+}
+
+pub(crate) struct PublishLoop {
+    pub pubs: Publishers,
+    pub samples: rtrb::Consumer<TickRecord>,
+    pub events: rtrb::Consumer<EventRecord>,
+    pub stats: Arc<RtStats>,
+    pub counters: Arc<Counters>,
+    pub control: Arc<Mutex<Control>>,
+    pub origin: StampOrigin,
+    pub log: Logger,
+    pub wake: OwnedFd,
+    pub stop: Arc<AtomicBool>,
+    pub hardware_id: String,
+    pub rate_hz: f64,
+}
+
+fn point(x: f64, z: f64) -> Point {
+    Point { x, y: 0.0, z }
+}
+fn vector(x: f64, z: f64) -> Vector3 {
+    Vector3 { x, y: 0.0, z }
+}
+fn finite_or_zero(v: f64) -> f64 {
+    if v.is_finite() { v } else { 0.0 }
+}
+
+/// The messages of one tick, all stamped t_k; `None` if any number is not finite.
+pub(crate) fn tick_messages(
+    r: &TickRecord,
+    stamp: Time,
+    frame: &str,
+) -> Option<(WrenchStamped, Odometry, GaitState)> {
+    let s = &r.sample;
+    let numbers = [
+        s.x[0],
+        s.x[1],
+        s.x[2],
+        s.x[3],
+        s.foot.x,
+        s.foot.y,
+        s.leg_length,
+        s.compression,
+        s.compression_rate,
+        s.force.x,
+        s.force.y,
+        s.stiffness,
+        s.damping,
+        s.rest_length,
+        s.amplitude,
+        s.energy_regulation,
+        r.commanded_speed,
+    ];
+    if numbers.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let header = Header {
+        stamp,
+        frame_id: frame.to_string(),
+    };
+    let wrench = WrenchStamped {
+        header: header.clone(),
+        wrench: Wrench {
+            force: vector(s.force.x, s.force.y),
+            torque: Vector3::default(),
+        },
+    };
+    let odom = Odometry {
+        header: header.clone(),
+        child_frame_id: COM_FRAME.into(),
+        pose: PoseWithCovariance {
+            pose: Pose {
+                position: point(s.x[0], s.x[2]),
+                orientation: Quaternion::default(),
+            },
+            covariance: [0.0; 36],
+        },
+        twist: TwistWithCovariance {
+            twist: Twist {
+                linear: vector(s.x[1], s.x[3]),
+                angular: Vector3::default(),
+            },
+            covariance: [0.0; 36],
+        },
+    };
+    let state = GaitState {
+        header,
+        phase: match s.phase {
+            Phase::Flight => GaitState::PHASE_FLIGHT,
+            Phase::Stance => GaitState::PHASE_STANCE,
+        },
+        stride_index: s.stride,
+        com_position: point(s.x[0], s.x[2]),
+        com_velocity: vector(s.x[1], s.x[3]),
+        foot_position: point(s.foot.x, s.foot.y),
+        leg_length: s.leg_length,
+        compression: s.compression,
+        compression_rate: s.compression_rate,
+        force: vector(s.force.x, s.force.y),
+        rest_length: s.rest_length,
+        stiffness: s.stiffness,
+        damping: s.damping,
+        amplitude: s.amplitude,
+        energy_regulation: s.energy_regulation,
+        commanded_speed: r.commanded_speed,
+        last_apex_speed: finite_or_zero(s.last_apex_speed),
+    };
+    Some((wrench, odom, state))
+}
+
+/// The message of one event, stamped with its exact time; non-finite numbers become 0.
+pub(crate) fn event_message(e: &EventRecord, stamp: Time, frame: &str) -> Option<GaitEvent> {
+    let ev = &e.event;
+    let kind = match ev.kind {
+        EventKind::Touchdown => GaitEvent::TOUCHDOWN,
+        EventKind::Liftoff => GaitEvent::LIFTOFF,
+        EventKind::Apex => GaitEvent::APEX,
+        EventKind::Fall => GaitEvent::FALL,
+        _ => return None,
+    };
+    let f = finite_or_zero;
+    Some(GaitEvent {
+        header: Header {
+            stamp,
+            frame_id: frame.to_string(),
+        },
+        kind,
+        stride_index: ev.stride,
+        com_position: point(f(ev.x[0]), f(ev.x[2])),
+        com_velocity: vector(f(ev.x[1]), f(ev.x[3])),
+        foot_position: point(f(ev.foot.x), f(ev.foot.y)),
+        touchdown_angle: f(ev.touchdown_angle),
+    })
+}
+
+impl PublishLoop {
+    /// Runs until the stop flag is set; returns the run's summary.
+    pub fn run(mut self) -> Summary {
+        let (Some(mut window), Some(mut total)) = (Timing::new(), Timing::new()) else {
+            return Summary::default();
+        };
+        let mut next_diag = Instant::now() + Duration::from_secs(1);
+        let mut window_start = Instant::now();
+        let mut first: Option<(u64, Instant)> = None;
+        let mut last: Option<(u64, Instant)> = None;
+        let mut contiguous = true;
+        let mut last_sample: Option<TickRecord> = None;
+        let mut buf = [0u8; 8];
+        while !self.stop.load(Ordering::Relaxed) {
+            {
+                let mut fds = [rustix::event::PollFd::new(
+                    &self.wake,
+                    rustix::event::PollFlags::IN,
+                )];
+                let timeout = rustix::event::Timespec {
+                    tv_sec: 0,
+                    tv_nsec: 100_000_000,
+                };
+                let _ = rustix::event::poll(&mut fds, Some(&timeout));
+            }
+            let _ = rustix::io::read(&self.wake, &mut buf);
+            let (frame, publish_tf) = {
+                let mut c = lock(&self.control);
+                c.flush();
+                (c.config.world_frame.clone(), c.config.publish_tf)
+            };
+            while let Ok(r) = self.samples.pop() {
+                let now = Instant::now();
+                if let Some((k, _)) = last {
+                    contiguous &= r.k == k + 1 || RtStats::get(&self.stats.sample_drops) > 0;
+                }
+                if first.is_none() {
+                    first = Some((r.k, now));
+                }
+                last = Some((r.k, now));
+                window.record(&r);
+                total.record(&r);
+                self.publish_tick(&r, &frame, publish_tf);
+                last_sample = Some(r);
+            }
+            while let Ok(e) = self.events.pop() {
+                self.publish_event(&e, &frame);
+            }
+            if Instant::now() >= next_diag {
+                let elapsed = window_start.elapsed().as_secs_f64();
+                self.publish_diagnostics(&window, elapsed, last_sample.as_ref());
+                window.reset();
+                window_start = Instant::now();
+                next_diag += Duration::from_secs(1);
+                if next_diag < Instant::now() {
+                    next_diag = Instant::now() + Duration::from_secs(1);
+                }
+            }
+        }
+        let (ticks, elapsed_s) = match (first, last) {
+            (Some((k0, t0)), Some((k1, t1))) => (k1 - k0 + 1, (t1 - t0).as_secs_f64()),
+            _ => (0, 0.0),
+        };
+        Summary {
+            ticks,
+            elapsed_s,
+            mean_rate_hz: if elapsed_s > 0.0 {
+                (ticks.saturating_sub(1)) as f64 / elapsed_s
+            } else {
+                0.0
+            },
+            contiguous,
+            wake_p50_us: Timing::us(&total.wake, 0.5),
+            wake_p99_us: Timing::us(&total.wake, 0.99),
+            wake_max_us: Timing::max_us(&total.wake),
+            compute_p50_us: Timing::us(&total.compute, 0.5),
+            compute_p99_us: Timing::us(&total.compute, 0.99),
+            overruns: RtStats::get(&self.stats.overruns),
+            sample_drops: RtStats::get(&self.stats.sample_drops),
+            event_drops: RtStats::get(&self.stats.event_drops),
+            rejected_commands: self.counters.rejected.load(Ordering::Relaxed),
+            faults: RtStats::get(&self.stats.faults),
+            publish_errors: self.counters.publish_errors.load(Ordering::Relaxed),
+        }
+    }
+
+    fn count_error<T, E>(&self, r: Result<T, E>) {
+        if r.is_err() {
+            self.counters.publish_errors.fetch_add(1, Ordering::Relaxed);
+        }
+    }
+
+    fn publish_tick(&self, r: &TickRecord, frame: &str, publish_tf: bool) {
+        let Some(stamp) = self.origin.stamp(r.sample.t) else {
+            return;
+        };
+        let Some((wrench, odom, state)) = tick_messages(r, stamp, frame) else {
+            self.counters.non_finite.fetch_add(1, Ordering::Relaxed);
+            return;
+        };
+        if publish_tf {
+            let tf = TFMessage {
+                transforms: vec![TransformStamped {
+                    header: odom.header.clone(),
+                    child_frame_id: COM_FRAME.into(),
+                    transform: Transform {
+                        translation: vector(r.sample.x[0], r.sample.x[2]),
+                        rotation: Quaternion::default(),
+                    },
+                }],
+            };
+            self.count_error(self.pubs.tf.publish(tf));
+        }
+        self.count_error(self.pubs.leg_force.publish(wrench));
+        self.count_error(self.pubs.com_odom.publish(odom));
+        self.count_error(self.pubs.gait_state.publish(state));
+    }
+
+    fn publish_event(&self, e: &EventRecord, frame: &str) {
+        if let Some(fault) = e.fault {
+            self.log.log(
+                LogLevel::Warn,
+                &format!(
+                    "FALL at t = {:.6} s: {}; reset to the limit cycle",
+                    e.event.t,
+                    fault.describe()
+                ),
+            );
+        }
+        let Some(stamp) = self.origin.stamp(e.event.t) else {
+            return;
+        };
+        if let Some(m) = event_message(e, stamp, frame) {
+            self.count_error(self.pubs.gait_events.publish(m));
+        }
+    }
+
+    fn publish_diagnostics(&self, w: &Timing, elapsed: f64, last: Option<&TickRecord>) {
+        let Some(stamp) = Time::from_nanos(crate::rt::clock::system_time_ns()).ok() else {
+            return;
+        };
+        let achieved = if elapsed > 0.0 {
+            w.ticks as f64 / elapsed
+        } else {
+            0.0
+        };
+        let overruns = RtStats::get(&self.stats.overruns);
+        let drops = RtStats::get(&self.stats.sample_drops) + RtStats::get(&self.stats.event_drops);
+        let rejected = self.counters.rejected.load(Ordering::Relaxed);
+        let (commanded, actual) = last
+            .map(|r| (r.commanded_speed, finite_or_zero(r.sample.last_apex_speed)))
+            .unwrap_or((0.0, 0.0));
+        let ok_rate = (achieved - self.rate_hz).abs() <= 0.01 * self.rate_hz;
+        let (level, message) = if !ok_rate {
+            (DiagnosticStatus::WARN, "tick rate off target")
+        } else if drops > 0 {
+            (DiagnosticStatus::WARN, "samples or events dropped")
+        } else {
+            (DiagnosticStatus::OK, "running")
+        };
+        let kv = |k: &str, v: String| KeyValue {
+            key: k.into(),
+            value: v,
+        };
+        let status = DiagnosticStatus {
+            level,
+            name: format!("{}: loop", self.hardware_id),
+            message: message.into(),
+            hardware_id: self.hardware_id.clone(),
+            values: vec![
+                kv("rate_hz_target", format!("{}", self.rate_hz)),
+                kv("rate_hz_achieved", format!("{achieved:.3}")),
+                kv("jitter_p50_us", format!("{:.1}", Timing::us(&w.wake, 0.5))),
+                kv("jitter_p99_us", format!("{:.1}", Timing::us(&w.wake, 0.99))),
+                kv("jitter_max_us", format!("{:.1}", Timing::max_us(&w.wake))),
+                kv("compute_p50_us", format!("{:.1}", Timing::us(&w.compute, 0.5))),
+                kv("compute_p99_us", format!("{:.1}", Timing::us(&w.compute, 0.99))),
+                kv("overruns", overruns.to_string()),
+                kv(
+                    "dropped_samples",
+                    RtStats::get(&self.stats.sample_drops).to_string(),
+                ),
+                kv(
+                    "dropped_events",
+                    RtStats::get(&self.stats.event_drops).to_string(),
+                ),
+                kv("rejected_commands", rejected.to_string()),
+                kv("faults", RtStats::get(&self.stats.faults).to_string()),
+                kv("commanded_speed", format!("{commanded:.4}")),
+                kv("actual_speed", format!("{actual:.4}")),
+                kv(
+                    "publish_errors",
+                    self.counters
+                        .publish_errors
+                        .load(Ordering::Relaxed)
+                        .to_string(),
+                ),
+            ],
+        };
+        let msg = DiagnosticArray {
+            header: Header {
+                stamp,
+                frame_id: String::new(),
+            },
+            status: vec![status],
+        };
+        self.count_error(self.pubs.diagnostics.publish(msg));
+    }
+}

@@ -1,0 +1,178 @@
+//! Clocks for the loop: the steady (monotonic) clock, simulated time from `/clock`, or any
+//! [`Clock`] a test injects.
+//!
+//! Time is integer nanoseconds since the clock's origin, so tick deadlines are exact.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicI64, Ordering};
+
+use rustix::time::{ClockId, Timespec};
+
+/// Longest single wait, so the loop can notice a stop request [ns].
+pub const MAX_WAIT_NS: i64 = 50_000_000;
+
+/// A time source the loop sleeps on.
+pub trait Clock: Send {
+    /// Nanoseconds since the origin, or `None` if the clock has not started (no `/clock` yet).
+    fn now_ns(&mut self) -> Option<i64>;
+    /// Sleeps until `deadline_ns` or for at most [`MAX_WAIT_NS`], whichever is first, and
+    /// returns [`Self::now_ns`]. It may return early; the loop checks the time again.
+    fn wait_until(&mut self, deadline_ns: i64) -> Option<i64>;
+}
+
+/// The monotonic clock, sleeping with `clock_nanosleep(TIMER_ABSTIME)` on absolute deadlines.
+#[derive(Clone, Copy, Debug)]
+pub struct SteadyClock {
+    origin: i64,
+}
+
+fn monotonic_ns() -> i64 {
+    let ts = rustix::time::clock_gettime(ClockId::Monotonic);
+    ts.tv_sec.saturating_mul(1_000_000_000).saturating_add(ts.tv_nsec)
+}
+
+impl SteadyClock {
+    /// A clock whose origin is now.
+    pub fn start() -> Self {
+        Self {
+            origin: monotonic_ns(),
+        }
+    }
+}
+
+impl Default for SteadyClock {
+    fn default() -> Self {
+        Self::start()
+    }
+}
+
+impl Clock for SteadyClock {
+    fn now_ns(&mut self) -> Option<i64> {
+        Some(monotonic_ns() - self.origin)
+    }
+
+    fn wait_until(&mut self, deadline_ns: i64) -> Option<i64> {
+        let now = monotonic_ns() - self.origin;
+        let target = self.origin + deadline_ns.min(now.saturating_add(MAX_WAIT_NS));
+        let ts = Timespec {
+            tv_sec: target.div_euclid(1_000_000_000),
+            tv_nsec: target.rem_euclid(1_000_000_000),
+        };
+        // EINTR only shortens the wait; the loop re-checks the time.
+        let _ = rustix::thread::clock_nanosleep_absolute(ClockId::Monotonic, &ts);
+        self.now_ns()
+    }
+}
+
+/// Simulated time: the latest `/clock` value, written by the I/O side into a shared atomic.
+///
+/// The origin is the first value received (shared with the feed, so the I/O side stamps with
+/// the same origin); the loop polls every [`SimClock::POLL_NS`].
+#[derive(Debug)]
+pub struct SimClock {
+    shared: Arc<SimShared>,
+}
+
+#[derive(Debug)]
+struct SimShared {
+    latest: AtomicI64,
+    origin: AtomicI64,
+}
+
+/// The writer's handle of a [`SimClock`]: stores each received `/clock` time [ns].
+#[derive(Clone, Debug)]
+pub struct SimClockFeed(Arc<SimShared>);
+
+const UNSET: i64 = i64::MIN;
+
+impl SimClockFeed {
+    /// Records a received simulated time [ns since the ROS epoch].
+    pub fn set(&self, ns: i64) {
+        let _ = self
+            .0
+            .origin
+            .compare_exchange(UNSET, ns, Ordering::AcqRel, Ordering::Acquire);
+        self.0.latest.store(ns, Ordering::Release);
+    }
+
+    /// The first simulated time received (the loop's origin) [ns], if any.
+    pub fn origin_ns(&self) -> Option<i64> {
+        let v = self.0.origin.load(Ordering::Acquire);
+        (v != UNSET).then_some(v)
+    }
+}
+
+impl SimClock {
+    /// Poll period of the wait [ns].
+    pub const POLL_NS: i64 = 100_000;
+
+    /// A simulated clock and the feed that the `/clock` subscriber writes.
+    pub fn new() -> (Self, SimClockFeed) {
+        let shared = Arc::new(SimShared {
+            latest: AtomicI64::new(UNSET),
+            origin: AtomicI64::new(UNSET),
+        });
+        (
+            Self {
+                shared: shared.clone(),
+            },
+            SimClockFeed(shared),
+        )
+    }
+}
+
+impl Clock for SimClock {
+    fn now_ns(&mut self) -> Option<i64> {
+        let origin = self.shared.origin.load(Ordering::Acquire);
+        let v = self.shared.latest.load(Ordering::Acquire);
+        if origin == UNSET || v == UNSET {
+            return None;
+        }
+        Some(v - origin)
+    }
+
+    fn wait_until(&mut self, deadline_ns: i64) -> Option<i64> {
+        let mut waited = 0;
+        loop {
+            if let Some(now) = self.now_ns() {
+                if now >= deadline_ns {
+                    return Some(now);
+                }
+            }
+            if waited >= MAX_WAIT_NS {
+                return self.now_ns();
+            }
+            std::thread::sleep(std::time::Duration::from_nanos(Self::POLL_NS as u64));
+            waited += Self::POLL_NS;
+        }
+    }
+}
+
+/// The wall-clock (system) time now [ns since the Unix epoch], for stamping steady-clock runs.
+pub fn system_time_ns() -> i64 {
+    let ts = rustix::time::clock_gettime(ClockId::Realtime);
+    ts.tv_sec.saturating_mul(1_000_000_000).saturating_add(ts.tv_nsec)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn steady_clock_waits_to_the_deadline() {
+        let mut c = SteadyClock::start();
+        let now = c.wait_until(2_000_000).unwrap_or(0);
+        assert!(now >= 2_000_000, "{now}");
+    }
+
+    #[test]
+    fn sim_clock_starts_at_first_value() {
+        let (mut c, feed) = SimClock::new();
+        assert_eq!(c.now_ns(), None);
+        feed.set(5_000_000_000);
+        assert_eq!(c.now_ns(), Some(0));
+        feed.set(5_001_000_000);
+        assert_eq!(c.wait_until(1_000_000), Some(1_000_000));
+        assert_eq!(feed.origin_ns(), Some(5_000_000_000));
+    }
+}

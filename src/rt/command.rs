@@ -1,0 +1,138 @@
+//! Command checks, done on the I/O side so that a bad value never reaches the model.
+
+use crate::analysis::{AnalysisError, fixed_point};
+use crate::model::ModelError;
+use crate::model::running::RunningParams;
+
+/// Commanded forward-speed limits [m/s].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpeedLimits {
+    /// Lowest accepted speed [m/s].
+    pub min_speed: f64,
+    /// Highest accepted speed [m/s].
+    pub max_speed: f64,
+}
+
+/// Why a command was rejected.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum Rejection {
+    /// NaN or infinite.
+    #[error("value {0} is not finite")]
+    NotFinite(f64),
+    /// Below zero.
+    #[error("value {0} is negative")]
+    Negative(f64),
+    /// Outside the configured speed range.
+    #[error("speed {value} m/s is outside [min_speed, max_speed] = [{min}, {max}] m/s")]
+    OutOfRange {
+        /// The value.
+        value: f64,
+        /// `min_speed`.
+        min: f64,
+        /// `max_speed`.
+        max: f64,
+    },
+    /// The amplitude does not give a gait with flight.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+}
+
+/// Checks a commanded speed (`cmd_vel.linear.x`) [m/s].
+pub fn check_speed(value: f64, limits: SpeedLimits) -> Result<f64, Rejection> {
+    if !value.is_finite() {
+        return Err(Rejection::NotFinite(value));
+    }
+    if value < 0.0 {
+        return Err(Rejection::Negative(value));
+    }
+    if value < limits.min_speed || value > limits.max_speed {
+        return Err(Rejection::OutOfRange {
+            value,
+            min: limits.min_speed,
+            max: limits.max_speed,
+        });
+    }
+    Ok(value)
+}
+
+/// Checks a commanded amplitude δ [m] (`cmd_amplitude`): finite, positive, α < δ < ℓ0
+/// (eq. (11); δ ≤ α has no flight). Returns the parameters with the new δ.
+pub fn check_amplitude(value: f64, params: &RunningParams) -> Result<RunningParams, Rejection> {
+    if !value.is_finite() {
+        return Err(Rejection::NotFinite(value));
+    }
+    if value < 0.0 {
+        return Err(Rejection::Negative(value));
+    }
+    Ok(params.with_amplitude(value)?)
+}
+
+/// What the loop should run: the parameters (applied at the next apex) and the commanded speed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Target {
+    /// Model parameters.
+    pub params: RunningParams,
+    /// Commanded forward speed [m/s] (reported; the speed controller is a later issue).
+    pub commanded_speed: f64,
+}
+
+/// An apex state on a limit cycle, where the loop restarts after a fall.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ResetPoint {
+    /// Parameters of the limit cycle.
+    pub params: RunningParams,
+    /// Apex forward speed ẋ* [m/s].
+    pub speed: f64,
+    /// Apex height y* [m].
+    pub height: f64,
+}
+
+impl ResetPoint {
+    /// The apex of the limit cycle of `params` (Newton shooting, a few ms: not on the RT thread).
+    pub fn limit_cycle(params: RunningParams) -> Result<Self, AnalysisError> {
+        let lc = fixed_point(params, None)?;
+        Ok(Self {
+            params,
+            speed: lc.fixed_point[1],
+            height: lc.apex_height,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const LIMITS: SpeedLimits = SpeedLimits {
+        min_speed: 0.5,
+        max_speed: 8.0,
+    };
+
+    #[test]
+    fn bad_speeds_are_rejected() {
+        assert!(matches!(
+            check_speed(f64::NAN, LIMITS),
+            Err(Rejection::NotFinite(_))
+        ));
+        assert!(check_speed(f64::INFINITY, LIMITS).is_err());
+        assert!(matches!(
+            check_speed(-1.0, LIMITS),
+            Err(Rejection::Negative(_))
+        ));
+        assert!(matches!(
+            check_speed(9.0, LIMITS),
+            Err(Rejection::OutOfRange { .. })
+        ));
+        assert_eq!(check_speed(3.0, LIMITS), Ok(3.0));
+    }
+
+    #[test]
+    fn amplitude_must_exceed_alpha() {
+        let p = RunningParams::marathon();
+        assert!(check_amplitude(p.alpha(), &p).is_err());
+        assert!(check_amplitude(f64::NAN, &p).is_err());
+        assert!(check_amplitude(-0.1, &p).is_err());
+        let q = check_amplitude(0.13, &p).ok();
+        assert_eq!(q.map(|q| q.amplitude), Some(0.13));
+    }
+}

@@ -1,0 +1,29 @@
+//! The real-time loop and its hand-offs (no ROS here).
+//!
+//! One thread ticks at `rate_hz` on absolute deadlines t_k = k / rate_hz ([`RtThread`]); each
+//! tick advances the simulator *exactly* to t_k with the core's real-time mode
+//! (`RunningSim::advance_to`), so a sample is the exact model state at its stamp whatever the
+//! wake-up delay, and each event carries its located time. A late wake-up processes every
+//! tick it missed, each to its own t_k (counted as overruns): no interval is skipped.
+//!
+//! The thread never allocates, locks or calls DDS: commands arrive through latest-value slots
+//! ([`handoff::latest_slot`]), samples and events leave through bounded SPSC queues that count
+//! drops. Commands are checked before they are sent ([`command`]) and take effect at the next
+//! apex (`schedule_params`). A fall or a model error emits a `Fall` event and restarts the model
+//! at the apex of the current limit cycle ([`ResetPoint`]); the loop keeps running.
+//!
+//! [`RtCore`] holds all of this without a thread or a clock, so a test can drive it with any
+//! sequence of wake-up times.
+
+pub mod clock;
+pub mod command;
+mod core;
+pub mod handoff;
+mod thread;
+
+pub use self::clock::{Clock, SimClock, SimClockFeed, SteadyClock};
+pub use self::command::{Rejection, ResetPoint, SpeedLimits, Target, check_amplitude, check_speed};
+pub use self::core::{
+    Capacities, EventRecord, Fault, MAX_CATCH_UP, RtCore, RtIo, RtStats, TickRecord, rt_pair,
+};
+pub use self::thread::{RtOptions, RtThread, apply_rt_options};

@@ -1,0 +1,122 @@
+//! The loop thread: sleeps to absolute deadlines t_k = k / rate_hz on a [`Clock`], processes
+//! every due tick with [`RtCore::run_due`], then wakes the publishing side.
+
+use std::os::fd::OwnedFd;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::thread::JoinHandle;
+
+use super::clock::Clock;
+use super::core::RtCore;
+
+/// Opt-in real-time settings; each failure only produces a warning.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RtOptions {
+    /// SCHED_FIFO priority 1–99 of the loop thread (0 = leave the default policy).
+    pub priority: u8,
+    /// `mlockall(MCL_CURRENT | MCL_FUTURE)` before the first tick.
+    pub lock_memory: bool,
+}
+
+/// Applies `opts` to the calling thread; returns one message per setting that failed.
+pub fn apply_rt_options(opts: RtOptions) -> Vec<String> {
+    let mut warnings = Vec::new();
+    if opts.lock_memory {
+        use rustix::mm::{MlockAllFlags, mlockall};
+        if let Err(e) = mlockall(MlockAllFlags::CURRENT | MlockAllFlags::FUTURE) {
+            warnings.push(format!(
+                "lock_memory: mlockall failed ({e}); running with pageable memory (needs CAP_IPC_LOCK or a memlock limit)"
+            ));
+        }
+    }
+    if opts.priority > 0 {
+        use thread_priority::{
+            RealtimeThreadSchedulePolicy, ThreadPriority, ThreadSchedulePolicy,
+            set_thread_priority_and_policy, thread_native_id,
+        };
+        let priority = ThreadPriority::Crossplatform(
+            thread_priority::ThreadPriorityValue::try_from(opts.priority.min(99))
+                .unwrap_or_default(),
+        );
+        if let Err(e) = set_thread_priority_and_policy(
+            thread_native_id(),
+            priority,
+            ThreadSchedulePolicy::Realtime(RealtimeThreadSchedulePolicy::Fifo),
+        ) {
+            warnings.push(format!(
+                "realtime_priority: SCHED_FIFO {} refused ({e:?}); running with the default scheduler (needs CAP_SYS_NICE or an rtprio limit)",
+                opts.priority
+            ));
+        }
+    }
+    warnings
+}
+
+/// A running loop thread.
+pub struct RtThread {
+    stop: Arc<AtomicBool>,
+    handle: Option<JoinHandle<RtCore>>,
+}
+
+impl RtThread {
+    /// Starts the loop. `wake` (an eventfd) is written after each batch of ticks so the
+    /// publishing side can block on it. Returns the thread and the warnings of [`apply_rt_options`].
+    pub fn spawn<C: Clock + 'static>(
+        mut core: RtCore,
+        mut clock: C,
+        opts: RtOptions,
+        wake: Option<OwnedFd>,
+    ) -> std::io::Result<(Self, Vec<String>)> {
+        let stop = Arc::new(AtomicBool::new(false));
+        let stop_rt = stop.clone();
+        let (warn_tx, warn_rx) = std::sync::mpsc::sync_channel(1);
+        let handle = std::thread::Builder::new()
+            .name("qg-rt".into())
+            .spawn(move || {
+                let _ = warn_tx.send(apply_rt_options(opts));
+                drop(warn_tx);
+                let one = 1u64.to_ne_bytes();
+                while !stop_rt.load(Ordering::Relaxed) {
+                    let deadline = core.deadline_ns(core.next_tick());
+                    let Some(now) = clock.wait_until(deadline) else {
+                        continue;
+                    };
+                    if core.run_due(now) > 0 {
+                        if let Some(fd) = &wake {
+                            // A counter write; never blocks short of 2^64 pending wake-ups.
+                            let _ = rustix::io::write(fd, &one);
+                        }
+                    }
+                }
+                core
+            })?;
+        let warnings = warn_rx.recv().unwrap_or_default();
+        Ok((
+            Self {
+                stop,
+                handle: Some(handle),
+            },
+            warnings,
+        ))
+    }
+
+    /// Asks the loop to stop; it ends within one tick or [`super::clock::MAX_WAIT_NS`].
+    pub fn request_stop(&self) {
+        self.stop.store(true, Ordering::Relaxed);
+    }
+
+    /// Stops the loop and returns its state (`None` if the thread panicked).
+    pub fn join(mut self) -> Option<RtCore> {
+        self.request_stop();
+        self.handle.take().and_then(|h| h.join().ok())
+    }
+}
+
+impl Drop for RtThread {
+    fn drop(&mut self) {
+        self.request_stop();
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
+    }
+}

@@ -1,0 +1,40 @@
+//! Runs the Python DDS peer tests (`tests/peers/node_*.py`, Cyclone DDS + rosbags) against the
+//! built `quartic_gait_node`, inside a private network namespace (`tests/netns_run.sh`).
+//!
+//! Needs `QG_PYTHON`: a Python with `cyclonedds`, `rosbags` and `pytest` (see README). Without
+//! it the test prints how to set it up and passes, so `cargo test` works on machines without
+//! the peer; `.ci/run` sets it.
+#![cfg(feature = "ros")]
+
+use std::process::Command;
+
+#[test]
+fn python_dds_peer_tests() {
+    let Ok(python) = std::env::var("QG_PYTHON") else {
+        eprintln!(
+            "SKIPPED: set QG_PYTHON to a python with cyclonedds, rosbags and pytest \
+             (python3 -m venv .venv && .venv/bin/pip install cyclonedds rosbags pytest)"
+        );
+        return;
+    };
+    let root = env!("CARGO_MANIFEST_DIR");
+    let files = [
+        "node_topics.py",
+        "node_commands.py",
+        "node_bags.py",
+        "node_params.py",
+        "node_faults.py",
+    ];
+    // Every wait inside is bounded; `timeout` bounds the whole run as well.
+    let mut cmd = Command::new("timeout");
+    cmd.args(["-k", "10", "900"])
+        .arg(format!("{root}/tests/netns_run.sh"))
+        .arg(&python)
+        .args(["-m", "pytest", "-q", "-p", "no:cacheprovider"])
+        .args(files.iter().map(|f| format!("{root}/tests/peers/{f}")))
+        .env("QG_NODE_BIN", env!("CARGO_BIN_EXE_quartic_gait_node"))
+        .env("PYTHONPATH", format!("{root}/tests/peers"))
+        .current_dir(root);
+    let status = cmd.status().expect("run tests/netns_run.sh");
+    assert!(status.success(), "peer tests failed: {status}");
+}

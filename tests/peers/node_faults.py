@@ -1,0 +1,100 @@
+"""Faults and edge cases: a peer that leaves and rejoins gets data again; simulated time from
+/clock (rosgraph_msgs/Clock) drives the loop; a malformed parameter file, an unknown parameter
+or an invalid value stops the node with exit code 2 and a message naming the problem.
+"""
+
+import gc
+import os
+import tempfile
+import time
+
+import qg_peer as q
+
+
+def test_peer_leaves_and_rejoins():
+    with q.NodeProcess() as node:
+        peer = q.Peer()
+        r = peer.reader("gait_state", q.GaitState, q.qos_reliable(100))
+        q.wait_until(lambda: q.take_all(r), 20, what="data for the first peer")
+        del r
+        peer.close()
+        del peer
+        gc.collect()
+        time.sleep(2.0)
+        assert node.alive(), node.log()
+        peer2 = q.Peer()
+        r2 = peer2.reader("gait_state", q.GaitState, q.qos_reliable(100))
+        got = q.wait_until(lambda: q.take_all(r2), 20, what="data after rejoining")
+        assert got
+        more = q.collect(r2, 1.0)
+        assert len(more) > 500
+        assert node.alive(), node.log()
+
+
+def test_sim_time_drives_the_loop():
+    peer = q.Peer()
+    clock_w = peer.writer("clock", q.Clock, q.qos_reliable(1))
+    states_r = peer.reader("gait_state", q.GaitState, q.qos_reliable(5000))
+    t0 = 1000 * 1_000_000_000
+    with q.NodeProcess(args=["--ros-args", "-p", "use_sim_time:=true"]) as node:
+        q.wait_until(lambda: clock_w.get_matched_subscriptions() and states_r.get_matched_publications(), 20,
+                     what="clock reader and gait_state writer")
+        # Nothing is published before the first /clock.
+        time.sleep(0.5)
+        assert not q.take_all(states_r)
+        sim = t0
+        last = t0
+        for _ in range(300):  # 300 × 5 ms of sim time, at about 2× real time
+            clock_w.write(q.Clock(q.Time(sim // 1_000_000_000, sim % 1_000_000_000)))
+            last = sim
+            sim += 5_000_000
+            time.sleep(0.0025)
+        time.sleep(0.5)
+        states = q.collect(states_r, 0.5)
+        assert node.alive(), node.log()
+    ns = [q.stamp_ns(s.header) for s in states]
+    assert ns, "no samples under sim time"
+    assert ns[0] == t0
+    assert ns[-1] <= last
+    assert ns[-1] >= last - 10_000_000
+    assert {b - a for a, b in zip(ns, ns[1:])} == {1_000_000}
+
+
+def test_malformed_params_file_exits_naming_file_and_line():
+    with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
+        f.write("/**:\n  ros__parameters:\n    amplitude: 0.13\n    mass: [1, 2\n")
+        path = f.name
+    try:
+        code, out = q.run_node_to_exit(["--ros-args", "--params-file", path])
+    finally:
+        os.unlink(path)
+    assert code == 2, out
+    assert f"{path}:" in out, out
+
+
+def test_unknown_parameter_is_an_error():
+    code, out = q.run_node_to_exit(["--ros-args", "-p", "no_such_parameter:=1.0"])
+    assert code == 2, out
+    assert "unknown parameter" in out and "no_such_parameter" in out, out
+
+
+def test_invalid_value_says_why():
+    code, out = q.run_node_to_exit(["--ros-args", "-p", "amplitude:=0.01"])
+    assert code == 2, out
+    assert "amplitude" in out and "α" in out, out
+
+
+def test_params_file_is_applied():
+    with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
+        f.write("quartic_gait:\n  ros__parameters:\n    amplitude: 0.13\n    world_frame: world\n")
+        path = f.name
+    peer = q.Peer()
+    states_r = peer.reader("gait_state", q.GaitState, q.qos_reliable(100))
+    try:
+        with q.NodeProcess(args=["--ros-args", "--params-file", path]) as node:
+            got = q.wait_until(lambda: q.take_all(states_r), 20, what="gait_state")
+            assert node.alive(), node.log()
+    finally:
+        os.unlink(path)
+    assert got[-1].amplitude == 0.13
+    assert got[-1].header.frame_id == "world"

@@ -1,0 +1,140 @@
+"""A Cyclone DDS peer discovers the node, receives every topic and checks the values.
+
+- discovery: the node's publications carry the ROS topic and type names (rt/…, pkg::msg::dds_::T_);
+- every topic decodes; the leg force obeys eq. (15) against the published compression, and
+  GaitState's impedance fields rebuild it; odometry and leg_force agree with gait_state;
+- events arrive TOUCHDOWN → LIFTOFF → APEX with increasing stamps and stride indices;
+- stamps are on the 1 ms tick grid; /diagnostics arrives at 1 Hz with the documented keys;
+- nothing non-finite is published.
+"""
+
+import math
+
+from cyclonedds.builtin import BuiltinTopicDcpsPublication
+from cyclonedds.builtin import BuiltinTopicDcpsSubscription
+from cyclonedds.sub import DataReader
+
+import qg_peer as q
+
+
+def test_discovery_topics_and_values():
+    peer = q.Peer()
+    pubs_reader = DataReader(peer.dp, BuiltinTopicDcpsPublication)
+    subs_reader = DataReader(peer.dp, BuiltinTopicDcpsSubscription)
+    readers = {name: peer.reader(name, typ, qos()) for name, (typ, qos) in q.PUBLISHED.items()}
+    rosout = peer.reader("rosout", q.Log, q.qos_reliable(100, transient_local=True))
+    with q.NodeProcess() as node:
+        seen_pub: dict[str, str] = {}
+        seen_sub: dict[str, str] = {}
+
+        def discovered():
+            for s in pubs_reader.take(N=200):
+                if hasattr(s, "topic_name"):
+                    seen_pub[s.topic_name] = s.type_name
+            for s in subs_reader.take(N=200):
+                if hasattr(s, "topic_name"):
+                    seen_sub[s.topic_name] = s.type_name
+            return all(f"rt/{n}" in seen_pub for n in q.PUBLISHED) and "rt/cmd_vel" in seen_sub
+
+        q.wait_until(discovered, 20, what=f"node publications (seen {sorted(seen_pub)})")
+        assert seen_pub["rt/leg_force"] == "geometry_msgs::msg::dds_::WrenchStamped_"
+        assert seen_pub["rt/com_odom"] == "nav_msgs::msg::dds_::Odometry_"
+        assert seen_pub["rt/gait_state"] == "quartic_gait::msg::dds_::GaitState_"
+        assert seen_pub["rt/gait_events"] == "quartic_gait::msg::dds_::GaitEvent_"
+        assert seen_pub["rt/diagnostics"] == "diagnostic_msgs::msg::dds_::DiagnosticArray_"
+        assert seen_sub["rt/cmd_vel"] == "geometry_msgs::msg::dds_::Twist_"
+        assert seen_sub["rt/cmd_amplitude"] == "std_msgs::msg::dds_::Float64_"
+        assert seen_sub["rt/clock"] == "rosgraph_msgs::msg::dds_::Clock_"
+
+        q.wait_until(lambda: readers["gait_state"].take(N=1), 20, what="first gait_state")
+        got = {name: [] for name in readers}
+        end_logs = []
+        import time
+
+        t_end = time.monotonic() + 4.0
+        while time.monotonic() < t_end:
+            for name, r in readers.items():
+                got[name].extend(q.take_all(r))
+            end_logs.extend(q.take_all(rosout))
+            time.sleep(0.02)
+        assert node.alive(), node.log()
+
+    states, forces, odoms = got["gait_state"], got["leg_force"], got["com_odom"]
+    events, diags = got["gait_events"], got["diagnostics"]
+    # 1 kHz for ~4 s, every sample received (reliable, the reader keeps up).
+    assert len(states) > 3000, len(states)
+    assert len(forces) > 3000 and len(odoms) > 3000
+
+    # Stamps on the tick grid: consecutive, 1 ms apart, no gaps.
+    ns = [q.stamp_ns(s.header) for s in states]
+    steps = {b - a for a, b in zip(ns, ns[1:])}
+    assert steps == {1_000_000}, sorted(steps)[:5]
+    assert all(s.header.frame_id == "odom" for s in states)
+
+    # Eq. (15) against the published compression, with the default parameters.
+    stance = [s for s in states if s.phase == 1]
+    assert len(stance) > 300
+    for s in stance:
+        f = math.hypot(s.force.x, s.force.z)
+        expect = q.eq15_force(s.compression, s.compression_rate)
+        assert abs(f - expect) <= 1e-6 * max(1.0, abs(expect)), (f, expect, s)
+        # Direction: along û = (p − p_foot)/ℓ.
+        ux = (s.com_position.x - s.foot_position.x) / s.leg_length
+        uz = (s.com_position.z - s.foot_position.z) / s.leg_length
+        assert abs(s.force.x - expect * ux) < 1e-6 * max(1, abs(expect))
+        assert abs(s.force.z - expect * uz) < 1e-6 * max(1, abs(expect))
+        # The impedance fields rebuild the force (the message's promise).
+        assert abs(s.stiffness - q.STIFFNESS) < 1e-9
+        assert abs(s.damping - q.MASS * q.OMEGA * q.EPSILON * (s.compression**4 / q.DELTA**2 - s.compression**2)) < 1e-6
+        rebuilt = s.stiffness * s.compression + s.damping * s.compression_rate
+        assert abs(rebuilt - expect) <= 1e-6 * max(1.0, abs(expect))
+    for s in states:
+        if s.phase == 0:
+            assert s.force.x == 0.0 and s.force.z == 0.0
+        values = [s.com_position.x, s.com_position.z, s.com_velocity.x, s.com_velocity.z, s.compression,
+                  s.compression_rate, s.damping, s.amplitude, s.commanded_speed, s.last_apex_speed]
+        assert all(math.isfinite(v) for v in values)
+
+    # leg_force and com_odom carry the same states at the same stamps.
+    by_stamp = {q.stamp_ns(s.header): s for s in states}
+    matched = 0
+    for w in forces:
+        s = by_stamp.get(q.stamp_ns(w.header))
+        if s is not None:
+            matched += 1
+            assert w.wrench.force.x == s.force.x and w.wrench.force.z == s.force.z
+    assert matched > 3000
+    for o in odoms[:500]:
+        s = by_stamp.get(q.stamp_ns(o.header))
+        if s is not None:
+            assert o.pose.pose.position.x == s.com_position.x
+            assert o.twist.twist.linear.z == s.com_velocity.z
+            assert o.child_frame_id == "com"
+
+    # Events: TOUCHDOWN → LIFTOFF → APEX, increasing stamps, stride indices not decreasing.
+    kinds = [e.kind for e in events]
+    assert q.FALL not in kinds
+    assert len(events) >= 9, kinds
+    order = {q.TOUCHDOWN: q.LIFTOFF, q.LIFTOFF: q.APEX, q.APEX: q.TOUCHDOWN}
+    for a, b in zip(events, events[1:]):
+        assert order[a.kind] == b.kind, kinds
+        assert q.stamp_ns(b.header) > q.stamp_ns(a.header)
+        assert b.stride_index >= a.stride_index
+        if b.kind == q.TOUCHDOWN:
+            assert b.stride_index == a.stride_index + 1
+    # Exact event stamps: not on the 1 ms grid in general.
+    assert any(q.stamp_ns(e.header) % 1_000_000 != 0 for e in events)
+    # The apex event has zero vertical velocity; touchdown puts the foot on the floor.
+    for e in events:
+        if e.kind == q.APEX:
+            assert abs(e.com_velocity.z) < 1e-9
+        if e.kind == q.TOUCHDOWN:
+            assert abs(e.foot_position.z) < 1e-9
+
+    # Diagnostics at 1 Hz with the documented keys.
+    assert 2 <= len(diags) <= 6, len(diags)
+    d = q.diag_values(diags[-1])
+    for key in ("rate_hz_achieved", "jitter_p50_us", "jitter_p99_us", "jitter_max_us", "overruns",
+                "dropped_samples", "rejected_commands", "commanded_speed", "actual_speed"):
+        assert key in d, d
+    assert abs(float(d["rate_hz_achieved"]) - 1000.0) < 20.0, d
