@@ -1,23 +1,29 @@
 //! Runs the Python DDS peer tests (`tests/peers/node_*.py`, Cyclone DDS + rosbags) against the
 //! built `quartic_gait_node`, inside a private network namespace (`tests/netns_run.sh`).
 //!
-//! Needs `QG_PYTHON`: a Python with `cyclonedds`, `rosbags` and `pytest` (see README). Without
-//! it the test prints how to set it up and passes, so `cargo test` works on machines without
-//! the peer; `.ci/run` sets it.
+//! Python: `$QG_PYTHON`, else `.venv/bin/python`, with `cyclonedds`, `rosbags` and `pytest`
+//! (see README). Without one the test prints SKIPPED and passes, unless `QG_REQUIRE_PEERS=1`.
 #![cfg(feature = "ros")]
 
 use std::process::Command;
 
 #[test]
 fn python_dds_peer_tests() {
-    let Ok(python) = std::env::var("QG_PYTHON") else {
-        eprintln!(
-            "SKIPPED: set QG_PYTHON to a python with cyclonedds, rosbags and pytest \
+    let root = env!("CARGO_MANIFEST_DIR");
+    let python = std::env::var("QG_PYTHON").unwrap_or_else(|_| format!("{root}/.venv/bin/python"));
+    let usable = Command::new(&python)
+        .args(["-c", "import cyclonedds, rosbags, pytest"])
+        .status()
+        .is_ok_and(|s| s.success());
+    if !usable {
+        let msg = format!(
+            "SKIPPED: {python} lacks cyclonedds/rosbags/pytest \
              (python3 -m venv .venv && .venv/bin/pip install cyclonedds rosbags pytest)"
         );
+        assert!(std::env::var("QG_REQUIRE_PEERS").as_deref() != Ok("1"), "{msg}");
+        eprintln!("{msg}");
         return;
-    };
-    let root = env!("CARGO_MANIFEST_DIR");
+    }
     let files = [
         "node_topics.py",
         "node_commands.py",

@@ -49,7 +49,8 @@ fn ticks_allocate_nothing_after_warm_up() {
     }
     while io.samples.pop().is_ok() {}
     while io.events.pop().is_ok() {}
-    // A new target mid-run, then a fall and reset inside the counted window.
+    // A new target mid-run (schedule_params, then a parameter switch at an apex) inside the
+    // counted window.
     let q = p.params.with_amplitude(0.125).expect("amplitude");
     io.targets.write(Target {
         params: q,
@@ -121,6 +122,8 @@ fn new_amplitude_takes_effect_at_the_next_apex() {
     for k in 0..150 {
         core.run_due(core.deadline_ns(k));
     }
+    while io.samples.pop().is_ok() {}
+    while io.events.pop().is_ok() {}
     let q = p.params.with_amplitude(0.13).expect("amplitude");
     io.targets.write(Target {
         params: q,

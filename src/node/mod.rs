@@ -26,7 +26,7 @@ use ros2_client::dds::rustdds::DomainParticipantBuilder;
 use ros2_client::ros2::LogLevel;
 use ros2_client::{
     Context, ContextOptions, MessageTypeName, Name, NodeLoggingHandle, NodeName, NodeOptions,
-    ParameterValue, RosoutRaw,
+    RosoutRaw,
 };
 
 use crate::model::running::RunningParams;
@@ -146,6 +146,13 @@ pub(crate) struct Logger {
 }
 
 impl Logger {
+    fn new(node: &ros2_client::Node, min_level: u8) -> Self {
+        Self {
+            handle: node.logging_handle(),
+            min_level,
+        }
+    }
+
     /// Logs `msg` at `level` if at or above the `--log-level`.
     pub fn log(&self, level: LogLevel, msg: &str) {
         let l = level as u8;
@@ -289,11 +296,8 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
     let node_name = NodeName::new(&startup.namespace, &startup.node_name)
         .map_err(|e| NodeError::Config(format!("node name: {e:?}")))?;
     let mut node = ctx.new_node(node_name, options).map_err(dds("node"))?;
-    let logger = || Logger {
-        handle: node.logging_handle(),
-        min_level: startup.log_level,
-    };
-    let log = logger();
+    let min_level = startup.log_level;
+    let log = Logger::new(&node, min_level);
 
     let topic_name = |rel: &str| -> Result<Name, NodeError> {
         let full = startup.remap(&resolve(&startup.namespace, rel));
@@ -342,8 +346,9 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
     let wake_rx: OwnedFd = rustix::event::eventfd(
         0,
         rustix::event::EventfdFlags::CLOEXEC | rustix::event::EventfdFlags::NONBLOCK,
-    )?;
-    let wake_tx = rustix::io::dup(&wake_rx)?;
+    )
+    .map_err(std::io::Error::from)?;
+    let wake_tx = rustix::io::dup(&wake_rx).map_err(std::io::Error::from)?;
     let rt_opts = RtOptions {
         priority: config.realtime_priority,
         lock_memory: config.lock_memory,
@@ -373,7 +378,7 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
         counters: counters.clone(),
         control: control.clone(),
         origin,
-        log: logger(),
+        log: Logger::new(&node, min_level),
         wake: wake_rx,
         stop: stop.clone(),
         hardware_id: node.fully_qualified_name(),
@@ -385,7 +390,7 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
 
     // Limit cycles for new parameters, off the loop: the latest request wins.
     let lc_control = control.clone();
-    let lc_log = logger();
+    let lc_log = Logger::new(&node, min_level);
     let lc_stop = stop.clone();
     let lc_thread = std::thread::Builder::new()
         .name("qg-lc".into())
@@ -430,7 +435,7 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
     let mut commands = Commands {
         control: control.clone(),
         counters: counters.clone(),
-        log: logger(),
+        log: Logger::new(&node, min_level),
         last_warn: None,
         suppressed: 0,
     };

@@ -2,7 +2,7 @@
 //! publishes them, and publishes `/diagnostics` at 1 Hz. All DDS writes happen here.
 
 use std::os::fd::OwnedFd;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
