@@ -10,52 +10,48 @@
 
 import math
 
-from cyclonedds.builtin import BuiltinTopicDcpsPublication
-from cyclonedds.builtin import BuiltinTopicDcpsSubscription
-from cyclonedds.sub import DataReader
-
 import qg_peer as q
+
+
+# (Cyclone Python 11.0.1 crashes when taking from the DCPS built-in topic readers, so the names
+# are read from the matched-endpoint data, which carries the same DCPSPublication fields.)
+TYPES = {
+    "leg_force": "geometry_msgs::msg::dds_::WrenchStamped_",
+    "com_odom": "nav_msgs::msg::dds_::Odometry_",
+    "gait_state": "quartic_gait::msg::dds_::GaitState_",
+    "gait_events": "quartic_gait::msg::dds_::GaitEvent_",
+    "diagnostics": "diagnostic_msgs::msg::dds_::DiagnosticArray_",
+}
+SUBSCRIBED = {
+    "cmd_vel": (q.Twist, "geometry_msgs::msg::dds_::Twist_"),
+    "cmd_amplitude": (q.Float64, "std_msgs::msg::dds_::Float64_"),
+    "clock": (q.Clock, "rosgraph_msgs::msg::dds_::Clock_"),
+}
 
 
 def test_discovery_topics_and_values():
     peer = q.Peer()
-    pubs_reader = DataReader(peer.dp, BuiltinTopicDcpsPublication)
-    subs_reader = DataReader(peer.dp, BuiltinTopicDcpsSubscription)
     readers = {name: peer.reader(name, typ, qos()) for name, (typ, qos) in q.PUBLISHED.items()}
-    rosout = peer.reader("rosout", q.Log, q.qos_reliable(100, transient_local=True))
+    writers = {name: peer.writer(name, typ) for name, (typ, _) in SUBSCRIBED.items()}
     with q.NodeProcess() as node:
-        seen_pub: dict[str, str] = {}
-        seen_sub: dict[str, str] = {}
-
-        def discovered():
-            for s in pubs_reader.take(N=200):
-                if hasattr(s, "topic_name"):
-                    seen_pub[s.topic_name] = s.type_name
-            for s in subs_reader.take(N=200):
-                if hasattr(s, "topic_name"):
-                    seen_sub[s.topic_name] = s.type_name
-            return all(f"rt/{n}" in seen_pub for n in q.PUBLISHED) and "rt/cmd_vel" in seen_sub
-
-        q.wait_until(discovered, 20, what=f"node publications (seen {sorted(seen_pub)})")
-        assert seen_pub["rt/leg_force"] == "geometry_msgs::msg::dds_::WrenchStamped_"
-        assert seen_pub["rt/com_odom"] == "nav_msgs::msg::dds_::Odometry_"
-        assert seen_pub["rt/gait_state"] == "quartic_gait::msg::dds_::GaitState_"
-        assert seen_pub["rt/gait_events"] == "quartic_gait::msg::dds_::GaitEvent_"
-        assert seen_pub["rt/diagnostics"] == "diagnostic_msgs::msg::dds_::DiagnosticArray_"
-        assert seen_sub["rt/cmd_vel"] == "geometry_msgs::msg::dds_::Twist_"
-        assert seen_sub["rt/cmd_amplitude"] == "std_msgs::msg::dds_::Float64_"
-        assert seen_sub["rt/clock"] == "rosgraph_msgs::msg::dds_::Clock_"
+        q.wait_until(lambda: all(r.get_matched_publications() for r in readers.values())
+                     and all(w.get_matched_subscriptions() for w in writers.values()), 20,
+                     what="matching every topic")
+        for name, r in readers.items():
+            d = r.get_matched_publication_data(r.get_matched_publications()[0])
+            assert (d.topic_name, d.type_name) == (f"rt/{name}", TYPES[name])
+        for name, w in writers.items():
+            d = w.get_matched_subscription_data(w.get_matched_subscriptions()[0])
+            assert (d.topic_name, d.type_name) == (f"rt/{name}", SUBSCRIBED[name][1])
 
         q.wait_until(lambda: readers["gait_state"].take(N=1), 20, what="first gait_state")
         got = {name: [] for name in readers}
-        end_logs = []
         import time
 
         t_end = time.monotonic() + 4.0
         while time.monotonic() < t_end:
             for name, r in readers.items():
                 got[name].extend(q.take_all(r))
-            end_logs.extend(q.take_all(rosout))
             time.sleep(0.02)
         assert node.alive(), node.log()
 

@@ -10,7 +10,6 @@ Traffic stays on loopback: run inside `tests/netns_run.sh` (private network name
 both sides are configured for 127.0.0.1 only anyway.
 """
 
-from __future__ import annotations
 
 import json
 import math
