@@ -20,7 +20,10 @@ fn python_dds_peer_tests() {
             "SKIPPED: {python} lacks cyclonedds/rosbags/pytest \
              (python3 -m venv .venv && .venv/bin/pip install cyclonedds rosbags pytest)"
         );
-        assert!(std::env::var("QG_REQUIRE_PEERS").as_deref() != Ok("1"), "{msg}");
+        assert!(
+            std::env::var("QG_REQUIRE_PEERS").as_deref() != Ok("1"),
+            "{msg}"
+        );
         eprintln!("{msg}");
         return;
     }

@@ -98,7 +98,13 @@ fn a_fall_emits_fall_resets_to_the_limit_cycle_and_keeps_running() {
     let last_fall = falls.last().map(|e| e.event.t).unwrap_or(0.0);
     assert!(last_fall < 3.0, "after the reset the gait keeps running");
     let after: Vec<_> = events.iter().filter(|e| e.event.t > last_fall).collect();
-    assert!(after.iter().filter(|e| e.event.kind == EventKind::Apex).count() >= 4);
+    assert!(
+        after
+            .iter()
+            .filter(|e| e.event.kind == EventKind::Apex)
+            .count()
+            >= 4
+    );
     for s in &samples {
         assert!(s.sample.x.iter().all(|v| v.is_finite()));
         assert!(s.sample.force.iter().all(|v| v.is_finite()));
@@ -110,7 +116,10 @@ fn a_fall_emits_fall_resets_to_the_limit_cycle_and_keeps_running() {
     if let Some(f) = falls.first() {
         assert!(matches!(
             f.fault,
-            Some(Fault::Fell) | Some(Fault::NoLiftoff) | Some(Fault::NeverTouchesDown) | Some(Fault::BackwardRunning)
+            Some(Fault::Fell)
+                | Some(Fault::NoLiftoff)
+                | Some(Fault::NeverTouchesDown)
+                | Some(Fault::BackwardRunning)
         ));
     }
 }
@@ -153,5 +162,9 @@ fn new_amplitude_takes_effect_at_the_next_apex() {
     }
     // The first stance under the new δ is not at a phase boundary of the sample, and the force
     // is continuous: zero at every touchdown and liftoff neighbourhood (flight samples).
-    assert!(samples.iter().any(|s| s.sample.phase == Phase::Stance && s.sample.amplitude == 0.13));
+    assert!(
+        samples
+            .iter()
+            .any(|s| s.sample.phase == Phase::Stance && s.sample.amplitude == 0.13)
+    );
 }

@@ -83,13 +83,9 @@ pub fn startup(argv: &[String]) -> Result<Startup, NodeError> {
         }
     };
     let fqn = params::fully_qualified_name(&namespace, &node_name);
-    let set = ParameterSet::from_sources(
-        [],
-        &args.params_files,
-        &args.params_for(&node_name),
-        &fqn,
-    )
-    .map_err(|e| NodeError::Config(e.to_string()))?;
+    let set =
+        ParameterSet::from_sources([], &args.params_files, &args.params_for(&node_name), &fqn)
+            .map_err(|e| NodeError::Config(e.to_string()))?;
     let known: Vec<&str> = declared_names().collect();
     if let Some(p) = set.unknown(&known).first() {
         return Err(NodeError::Config(format!(

@@ -6,7 +6,12 @@ use crate::model::running::{PARAMETER_NAMES, RunningParams};
 use crate::rt::SpeedLimits;
 
 /// Parameters that only take effect at start-up; a run-time change to another value is refused.
-pub const READ_ONLY: [&str; 4] = ["rate_hz", "use_sim_time", "realtime_priority", "lock_memory"];
+pub const READ_ONLY: [&str; 4] = [
+    "rate_hz",
+    "use_sim_time",
+    "realtime_priority",
+    "lock_memory",
+];
 
 /// The node's own parameters (besides the model's [`PARAMETER_NAMES`]).
 pub const NODE_PARAMETERS: [&str; 8] = [
@@ -22,7 +27,10 @@ pub const NODE_PARAMETERS: [&str; 8] = [
 
 /// Every declared parameter name.
 pub fn declared_names() -> impl Iterator<Item = &'static str> {
-    PARAMETER_NAMES.iter().chain(NODE_PARAMETERS.iter()).copied()
+    PARAMETER_NAMES
+        .iter()
+        .chain(NODE_PARAMETERS.iter())
+        .copied()
 }
 
 /// The node configuration: model parameters plus the loop and topic settings.
@@ -68,7 +76,9 @@ fn as_f64(name: &str, v: &ParameterValue) -> Result<f64, String> {
     match v {
         ParameterValue::Double(x) => Ok(*x),
         ParameterValue::Integer(i) => Ok(*i as f64),
-        other => Err(format!("parameter `{name}` must be a double, got {other:?}")),
+        other => Err(format!(
+            "parameter `{name}` must be a double, got {other:?}"
+        )),
     }
 }
 

@@ -493,7 +493,10 @@ impl Commands {
             return;
         }
         let more = if self.suppressed > 0 {
-            format!(" ({} more rejected since the last warning)", self.suppressed)
+            format!(
+                " ({} more rejected since the last warning)",
+                self.suppressed
+            )
         } else {
             String::new()
         };

@@ -102,7 +102,11 @@ impl Timing {
         }
     }
     fn max_us(h: &Histogram<u64>) -> f64 {
-        if h.is_empty() { 0.0 } else { h.max() as f64 / 1e3 }
+        if h.is_empty() {
+            0.0
+        } else {
+            h.max() as f64 / 1e3
+        }
     }
 }
 
@@ -449,8 +453,14 @@ impl PublishLoop {
                 kv("jitter_p50_us", format!("{:.1}", Timing::us(&w.wake, 0.5))),
                 kv("jitter_p99_us", format!("{:.1}", Timing::us(&w.wake, 0.99))),
                 kv("jitter_max_us", format!("{:.1}", Timing::max_us(&w.wake))),
-                kv("compute_p50_us", format!("{:.1}", Timing::us(&w.compute, 0.5))),
-                kv("compute_p99_us", format!("{:.1}", Timing::us(&w.compute, 0.99))),
+                kv(
+                    "compute_p50_us",
+                    format!("{:.1}", Timing::us(&w.compute, 0.5)),
+                ),
+                kv(
+                    "compute_p99_us",
+                    format!("{:.1}", Timing::us(&w.compute, 0.99)),
+                ),
                 kv("overruns", overruns.to_string()),
                 kv(
                     "dropped_samples",

@@ -28,7 +28,9 @@ pub struct SteadyClock {
 
 fn monotonic_ns() -> i64 {
     let ts = rustix::time::clock_gettime(ClockId::Monotonic);
-    ts.tv_sec.saturating_mul(1_000_000_000).saturating_add(ts.tv_nsec)
+    ts.tv_sec
+        .saturating_mul(1_000_000_000)
+        .saturating_add(ts.tv_nsec)
 }
 
 impl SteadyClock {
@@ -134,10 +136,10 @@ impl Clock for SimClock {
     fn wait_until(&mut self, deadline_ns: i64) -> Option<i64> {
         let mut waited = 0;
         loop {
-            if let Some(now) = self.now_ns() {
-                if now >= deadline_ns {
-                    return Some(now);
-                }
+            if let Some(now) = self.now_ns()
+                && now >= deadline_ns
+            {
+                return Some(now);
             }
             if waited >= MAX_WAIT_NS {
                 return self.now_ns();
@@ -151,7 +153,9 @@ impl Clock for SimClock {
 /// The wall-clock (system) time now [ns since the Unix epoch], for stamping steady-clock runs.
 pub fn system_time_ns() -> i64 {
     let ts = rustix::time::clock_gettime(ClockId::Realtime);
-    ts.tv_sec.saturating_mul(1_000_000_000).saturating_add(ts.tv_nsec)
+    ts.tv_sec
+        .saturating_mul(1_000_000_000)
+        .saturating_add(ts.tv_nsec)
 }
 
 #[cfg(test)]

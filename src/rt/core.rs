@@ -184,7 +184,13 @@ pub fn rt_pair(
         }
         .into());
     }
-    let sim = RunningSim::at_apex(start.params, 0.0, start.speed, start.height, Tolerance::DEFAULT)?;
+    let sim = RunningSim::at_apex(
+        start.params,
+        0.0,
+        start.speed,
+        start.height,
+        Tolerance::DEFAULT,
+    )?;
     let (sample_tx, sample_rx) = queue(caps.samples.max(1));
     let (event_tx, event_rx) = queue(caps.events.max(1));
     let (target_tx, target_rx) = latest_slot();
@@ -343,7 +349,13 @@ impl RtCore {
                 self.fallback
             };
             let t0 = if at.t.is_finite() { at.t.min(t) } else { t };
-            match RunningSim::at_apex(point.params, t0, point.speed, point.height, Tolerance::DEFAULT) {
+            match RunningSim::at_apex(
+                point.params,
+                t0,
+                point.speed,
+                point.height,
+                Tolerance::DEFAULT,
+            ) {
                 Ok(sim) => {
                     self.x_offset += if at.x[0].is_finite() { at.x[0] } else { 0.0 };
                     self.stride_offset += self.sim.stride() + 1;
@@ -372,7 +384,14 @@ impl RtCore {
             e.x[0] += self.x_offset;
             e.foot.x += self.x_offset;
             e.stride += self.stride_offset;
-            if self.events.push(EventRecord { event: e, fault: None }).is_err() {
+            if self
+                .events
+                .push(EventRecord {
+                    event: e,
+                    fault: None,
+                })
+                .is_err()
+            {
                 RtStats::add(&self.stats.event_drops, 1);
             }
         }

@@ -38,10 +38,10 @@ impl<T: Copy> SlotWriter<T> {
 
     /// Sends a value kept back by [`Self::write`]; returns whether nothing is left pending.
     pub fn flush(&mut self) -> bool {
-        if let Some(v) = self.pending {
-            if self.tx.push(v).is_ok() {
-                self.pending = None;
-            }
+        if let Some(v) = self.pending
+            && self.tx.push(v).is_ok()
+        {
+            self.pending = None;
         }
         self.pending.is_none()
     }

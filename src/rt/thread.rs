@@ -81,11 +81,11 @@ impl RtThread {
                     let Some(now) = clock.wait_until(deadline) else {
                         continue;
                     };
-                    if core.run_due(now) > 0 {
-                        if let Some(fd) = &wake {
-                            // A counter write; never blocks short of 2^64 pending wake-ups.
-                            let _ = rustix::io::write(fd, &one);
-                        }
+                    if core.run_due(now) > 0
+                        && let Some(fd) = &wake
+                    {
+                        // A counter write; never blocks short of 2^64 pending wake-ups.
+                        let _ = rustix::io::write(fd, &one);
                     }
                 }
                 core

@@ -44,8 +44,11 @@ def test_commands_followed_and_bad_ones_rejected():
         for d in (0.01, math.nan, -0.2, q.ALPHA):
             amp_w.write(q.Float64(d))
         diags: list = []
-        d = q.wait_until(lambda: (lambda v: v if v.get("rejected_commands") == "8" else None)(
-            _latest_diag(diag_r, diags)), 10, what="rejected_commands = 8")
+        try:
+            d = q.wait_until(lambda: (lambda v: v if v.get("rejected_commands") == "8" else None)(
+                _latest_diag(diag_r, diags)), 10, what="rejected_commands = 8")
+        except AssertionError:
+            raise AssertionError(f"diagnostics: {_latest_diag(diag_r, diags)}\n{node.log()}")
         after = q.collect(states_r, 1.0)
         logs = q.collect(rosout_r, 0.5)
         assert node.alive(), node.log()

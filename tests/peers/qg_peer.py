@@ -50,7 +50,7 @@ from cyclonedds.util import duration  # noqa: E402
 # The default model (RunningParams::marathon) and node parameters.
 MASS, LEG, STIFFNESS, EPSILON, DELTA, MU, GRAVITY = 55.17, 1.0, 9824.0, 5.0, 0.1219, 0.493, 9.81
 OMEGA = math.sqrt(STIFFNESS / MASS)
-ALPHA = GRAVITY / OMEGA**2
+ALPHA = GRAVITY * MASS / STIFFNESS  # same operations as RunningParams::alpha
 
 
 def dds(pkg: str, name: str, kind: str = "msg") -> str:
