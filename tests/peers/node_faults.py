@@ -84,17 +84,23 @@ def test_invalid_value_says_why():
     assert "amplitude" in out and "α" in out, out
 
 
-def test_params_file_is_applied():
+def test_params_file_namespace_and_remap_are_applied():
     with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
-        f.write("quartic_gait:\n  ros__parameters:\n    amplitude: 0.13\n    world_frame: world\n")
+        f.write("/robot/quartic_gait:\n  ros__parameters:\n    amplitude: 0.13\n    world_frame: world\n"
+                "    publish_tf: true\n")
         path = f.name
     peer = q.Peer()
-    states_r = peer.reader("gait_state", q.GaitState, q.qos_reliable(100))
+    states_r = peer.reader("remapped_state", q.GaitState, q.qos_reliable(100))
+    tf_r = peer.reader("tf", q.TFMessage, q.qos_reliable(100))
     try:
-        with q.NodeProcess(args=["--ros-args", "--params-file", path]) as node:
+        with q.NodeProcess(args=["--ros-args", "--params-file", path, "-r", "__ns:=/robot", "-r", "gait_state:=/remapped_state"]) as node:
             got = q.wait_until(lambda: q.take_all(states_r), 20, what="gait_state")
+            tfs = q.wait_until(lambda: q.take_all(tf_r), 20, what="/tf")
             assert node.alive(), node.log()
     finally:
         os.unlink(path)
     assert got[-1].amplitude == 0.13
     assert got[-1].header.frame_id == "world"
+    t = tfs[-1].transforms[0]
+    assert (t.header.frame_id, t.child_frame_id) == ("world", "com")
+    assert t.transform.translation.z > 0.5
