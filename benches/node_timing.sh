@@ -21,7 +21,8 @@ fi
 out="$QG_BENCH_DIR"
 export ROS_DOMAIN_ID="${QG_DOMAIN_ID:-78}" ROS_LOCALHOST_ONLY=1 QG_DOMAIN_ID="${QG_DOMAIN_ID:-78}"
 node="${QG_NODE_BIN:-$root/target/release/quartic_gait_node}"
-"$node" > "$out/node.log" 2>&1 &
+# shellcheck disable=SC2086
+"$node" ${QG_NODE_ARGS:-} > "$out/node.log" 2>&1 &
 node_pid=$!
 trap 'kill -INT $node_pid 2>/dev/null || true' EXIT
 PYTHONPATH="$root/tests/peers" timeout $((secs + 60)) "$py" "$root/tests/peers/node_bench_peer.py" "$secs" > "$out/peer.json" &
