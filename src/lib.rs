@@ -17,6 +17,9 @@ pub mod config;
 pub mod integrate;
 pub mod math;
 pub mod model;
+#[cfg(feature = "ros")]
+pub mod node;
 pub mod params;
 pub mod ros;
+pub mod rt;
 pub mod sim;
