@@ -3,20 +3,23 @@
 //! force stays continuous); the ticks allocate nothing after warm-up (Drake's LimitMalloc).
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use quartic_gait::model::running::RunningParams;
 use quartic_gait::rt::{Capacities, Fault, ResetPoint, RtStats, Target, rt_pair};
 use quartic_gait::sim::{EventKind, Phase};
 
 struct Counting;
-static COUNT: AtomicBool = AtomicBool::new(false);
+thread_local! {
+    // Only the thread under test counts: the other tests of this binary run in parallel.
+    static COUNT: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
 static ALLOCS: AtomicU64 = AtomicU64::new(0);
 
 // SAFETY: forwards to the system allocator; only counts.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        if COUNT.load(Ordering::Relaxed) {
+        if COUNT.with(|c| c.get()) {
             ALLOCS.fetch_add(1, Ordering::Relaxed);
         }
         unsafe { System.alloc(l) }
@@ -25,7 +28,7 @@ unsafe impl GlobalAlloc for Counting {
         unsafe { System.dealloc(p, l) }
     }
     unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        if COUNT.load(Ordering::Relaxed) {
+        if COUNT.with(|c| c.get()) {
             ALLOCS.fetch_add(1, Ordering::Relaxed);
         }
         unsafe { System.realloc(p, l, n) }
@@ -56,11 +59,11 @@ fn ticks_allocate_nothing_after_warm_up() {
         params: q,
         commanded_speed: 4.0,
     });
-    COUNT.store(true, Ordering::SeqCst);
+    COUNT.with(|c| c.set(true));
     for k in 500..3500 {
         core.run_due(core.deadline_ns(k));
     }
-    COUNT.store(false, Ordering::SeqCst);
+    COUNT.with(|c| c.set(false));
     assert_eq!(ALLOCS.load(Ordering::SeqCst), 0, "the loop allocated");
     assert_eq!(RtStats::get(&io.stats.sample_drops), 0);
 }
