@@ -474,6 +474,20 @@ impl RunningSim {
         Ok(())
     }
 
+    /// New parameters right now, during flight (the leg force is zero, so nothing jumps): what a
+    /// stride-to-stride controller uses at the apex for the stride that starts there. Fails in
+    /// stance (use [`schedule_params`](Self::schedule_params)).
+    pub fn set_params_in_flight(&mut self, params: RunningParams) -> Result<(), SimError> {
+        if self.phase != Phase::Flight {
+            return Err(
+                ModelError::InvalidState("parameters can change at once only in flight").into(),
+            );
+        }
+        self.params = params.validated()?;
+        self.arc.gravity = self.params.gravity;
+        self.schedule_touchdown()
+    }
+
     /// Changes the floor height (a step in the ground); takes effect for the next touchdown.
     pub fn set_floor(&mut self, floor: f64) -> Result<(), SimError> {
         if !floor.is_finite() {
