@@ -207,3 +207,42 @@ fn malformed_params_file_is_reported_with_file_and_line() {
     assert!(err.contains("bad.yaml:"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn limit_cycle_reports_floquet_multipliers_and_the_return_map_jacobian() {
+    let v = json(&["limit-cycle", "--json"]);
+    let mult = v["floquet_multipliers"].as_array().unwrap();
+    assert_eq!(mult.len(), 2);
+    // Real here (marathon: 0.962, −0.426); both inside the unit circle.
+    for m in mult {
+        let r = m
+            .as_f64()
+            .unwrap_or_else(|| m["re"].as_f64().unwrap().hypot(m["im"].as_f64().unwrap()));
+        assert!(r.abs() < 1.0, "{m}");
+    }
+    let j = &v["return_map_jacobian"];
+    let tr = j[0][0].as_f64().unwrap() + j[1][1].as_f64().unwrap();
+    let sum = mult[0].as_f64().unwrap() + mult[1].as_f64().unwrap();
+    assert!((tr - sum).abs() < 1e-9, "trace {tr} vs multipliers {sum}");
+}
+
+#[test]
+fn speed_regulate_prints_the_amplitude_and_the_limit_cycle() {
+    let v = json(&["speed-regulate", "--target-speed", "5.55", "--json"]);
+    assert!((v["amplitude"].as_f64().unwrap() / 0.1247 - 1.0).abs() < 5e-3);
+    assert!((v["fixed_point"]["xdot"].as_f64().unwrap() - 5.55).abs() < 1e-8);
+    for k in [
+        "period",
+        "contact_time",
+        "duty_factor",
+        "peak_force",
+        "touchdown_angle_deg",
+        "touchdown_vy",
+        "max_compression",
+    ] {
+        assert!(v[k].as_f64().is_some_and(f64::is_finite), "{k}");
+    }
+    let (code, _, err) = run(&["speed-regulate", "--target-speed", "40"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("out of reach"), "{err}");
+}

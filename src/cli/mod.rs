@@ -1,7 +1,11 @@
 //! The `quartic_gait` command-line tool: design a gait, find its limit cycle, simulate it.
 //! All printing and file output of the library's tools lives here.
 
-use crate::analysis::{Convergence, LimitCycle, fixed_point, iterate_from_touchdown};
+use crate::analysis::floquet::{ApexStability, Multiplier, apex_stability};
+use crate::analysis::regulation::amplitude_for_speed;
+use crate::analysis::{
+    Convergence, LimitCycle, SHOOTING_TOLERANCE, fixed_point, iterate_from_touchdown,
+};
 use crate::config::{self, ConfigError};
 use crate::integrate::Tolerance;
 use crate::math::Vec2;
@@ -36,6 +40,22 @@ pub enum Command {
     LimitCycle(LimitCycleArgs),
     /// Simulate strides and write the time series and events as CSV.
     Simulate(SimulateArgs),
+    /// Find the amplitude δ whose limit cycle runs at a target speed (§V-B).
+    SpeedRegulate(SpeedRegulateArgs),
+}
+
+/// Arguments of `speed-regulate`.
+#[derive(Args, Debug)]
+pub struct SpeedRegulateArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub params: ParamArgs,
+    /// Target forward speed [m/s].
+    #[arg(long = "target-speed")]
+    pub target_speed: f64,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Parameter sources shared by the subcommands.
@@ -148,6 +168,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Box<dyn std::error::Erro
         Command::Design(a) => design(a, out),
         Command::LimitCycle(a) => limit_cycle(a, out),
         Command::Simulate(a) => simulate(a, out),
+        Command::SpeedRegulate(a) => speed_regulate(a, out),
     }
 }
 
@@ -260,7 +281,9 @@ fn limit_cycle(a: LimitCycleArgs, out: &mut dyn Write) -> Result<(), Box<dyn std
         None => None,
     };
     let lc = fixed_point(p, None)?;
+    let st = apex_stability(&p, lc.fixed_point[1], lc.apex_height, SHOOTING_TOLERANCE)?;
     let mut obj = limit_cycle_json(&lc);
+    add_stability(&mut obj, &st);
     if let Some(c) = &iterated {
         obj.insert("strides_to_converge".into(), json!(c.strides));
         obj.insert("stopping_state".into(), state_json(c.state.as_slice()));
@@ -308,6 +331,7 @@ fn limit_cycle(a: LimitCycleArgs, out: &mut dyn Write) -> Result<(), Box<dyn std
         "  Newton residual ‖F‖ = {:.1e} after {} iterations",
         lc.residual, lc.newton_iterations
     )?;
+    write_stability(out, &st)?;
     if let Some(c) = iterated {
         writeln!(
             out,
@@ -321,6 +345,94 @@ fn limit_cycle(a: LimitCycleArgs, out: &mut dyn Write) -> Result<(), Box<dyn std
             c.period * 1e3
         )?;
     }
+    Ok(())
+}
+
+fn multiplier_json(m: &Multiplier) -> Value {
+    if m.im == 0.0 {
+        json!(m.re)
+    } else {
+        json!({ "re": m.re, "im": m.im })
+    }
+}
+
+fn add_stability(obj: &mut serde_json::Map<String, Value>, st: &ApexStability) {
+    let j = &st.jacobian;
+    obj.insert(
+        "floquet_multipliers".into(),
+        Value::Array(st.multipliers.iter().map(multiplier_json).collect()),
+    );
+    obj.insert(
+        "return_map_jacobian".into(),
+        json!([[j[(0, 0)], j[(0, 1)]], [j[(1, 0)], j[(1, 1)]]]),
+    );
+}
+
+fn write_stability(out: &mut dyn Write, st: &ApexStability) -> std::io::Result<()> {
+    let [a, b] = st.multipliers;
+    let f = |m: Multiplier| {
+        if m.im == 0.0 {
+            format!("{:.5}", m.re)
+        } else {
+            format!("{:.5} {:+.5}i", m.re, m.im)
+        }
+    };
+    writeln!(
+        out,
+        "  Floquet multipliers of the apex map (ẋ, h): {}, {}  (|λ|max = {:.5})",
+        f(a),
+        f(b),
+        a.modulus()
+    )?;
+    let j = &st.jacobian;
+    writeln!(
+        out,
+        "  return-map Jacobian: [[{:.5}, {:.5}], [{:.5}, {:.5}]]",
+        j[(0, 0)],
+        j[(0, 1)],
+        j[(1, 0)],
+        j[(1, 1)]
+    )
+}
+
+fn speed_regulate(
+    a: SpeedRegulateArgs,
+    out: &mut dyn Write,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let p = a.params.running_params()?;
+    let g = amplitude_for_speed(&p, a.target_speed)?;
+    let mut obj = limit_cycle_json(&g.cycle);
+    obj.insert("amplitude".into(), json!(g.params.amplitude));
+    obj.insert("dspeed_damplitude".into(), json!(g.sensitivity[0]));
+    add_stability(&mut obj, &g.stability);
+    if a.json {
+        writeln!(
+            out,
+            "{}",
+            serde_json::to_string_pretty(&Value::Object(obj))?
+        )?;
+        return Ok(());
+    }
+    let m = &g.cycle.metrics;
+    writeln!(out, "Speed regulation by δ: target {} m/s", a.target_speed)?;
+    writeln!(
+        out,
+        "  δ = {:.6} m  (d ẋ*/dδ = {:.3} m/s per m)",
+        g.params.amplitude, g.sensitivity[0]
+    )?;
+    writeln!(
+        out,
+        "  ẋ* = {:.6} m/s, T* = {:.2} ms, t_c = {:.2} ms, DF = {:.4}, f_max = {:.1} N, α_o = {:.2}°, v_y = {:.4} m/s, Δℓ = {:.2} cm",
+        g.cycle.fixed_point[1],
+        m.period * 1e3,
+        m.contact_time * 1e3,
+        m.duty_factor,
+        m.peak_force,
+        m.touchdown_angle_deg,
+        m.touchdown_vy,
+        m.max_compression * 100.0
+    )?;
+    write_stability(out, &g.stability)?;
     Ok(())
 }
 
