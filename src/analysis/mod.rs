@@ -3,6 +3,8 @@
 
 pub mod apex_map;
 pub mod oscillation;
+pub mod slip;
+pub mod slip_approx;
 
 pub use apex_map::{
     ApexMap, Convergence, LimitCycle, StrideMetrics, fixed_point, iterate_from_touchdown,
