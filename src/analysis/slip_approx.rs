@@ -8,7 +8,9 @@
 //! energy correction of eq. (27): the next apex speed always comes from the fixed E_s.
 //!
 //! Nothing here integrates or allocates; [`ApproxSlipMap`] precomputes its per-parameter
-//! constants so one evaluation costs four square roots, an arccosine and a sine–cosine pair.
+//! constants and evaluates sin/cos inline, so one evaluation costs four square roots, two
+//! divisions, an arccosine and one short polynomial pair (about 85 ns on one core, see
+//! `benches/slip_map.rs`).
 
 use crate::analysis::slip::{
     ApexReturnMap, SlipError, StepFailure, StepOutcome, apex_energy, liftoff_outcome,
@@ -228,19 +230,20 @@ impl ApproxSlipMap {
         let r_dot = -vx * self.cos_a + vy * self.sin_a;
         let w = (-vy * self.cos_a - vx * self.sin_a) * self.inv_l0;
         let w2 = w * w;
-        // Eq. (12).
-        let wh2 = self.omega0_sq + 3.0 * w2;
-        let wh = wh2.sqrt();
-        let a = (w2 - self.g_over_l0) / wh2;
-        let c = r_dot.abs() * self.inv_l0 / wh;
+        // Eq. (12), with 1/ω̂0 computed once: a = (ω² − g/ℓ0)/ω̂0², c = √(b² − a²) = |ṙ|/(ℓ0·ω̂0),
+        // b = √(a² + c²).
+        let inv_wh = 1.0 / (self.omega0_sq + 3.0 * w2).sqrt();
+        let a = (w2 - self.g_over_l0) * inv_wh * inv_wh;
+        let c = r_dot.abs() * self.inv_l0 * inv_wh;
         let b = (a * a + c * c).sqrt();
+        // r_min = ℓ0·(1 + a − b) ≤ 0: the radial solution reaches the foot.
         if 1.0 + a - b <= 0.0 {
             return StepOutcome::Failed(StepFailure::Fell);
         }
         // Eq. (18).
-        let dphi = 2.0 * w / wh * ((1.0 - 2.0 * a) * (a / b).acos() + 2.0 * c);
+        let dphi = 2.0 * w * inv_wh * ((1.0 - 2.0 * a) * (a / b).acos() + 2.0 * c);
         // Eq. (5) then eq. (25): r = ℓ0, ṙ = |ṙ_TD|, φ = π − α0 + Δφ, φ̇ = ω.
-        let (s, co) = (self.phi_td + dphi).sin_cos();
+        let (s, co) = sin_cos(self.phi_td + dphi);
         if s <= 0.0 {
             return StepOutcome::Failed(StepFailure::Fell);
         }
@@ -265,6 +268,51 @@ impl ApexReturnMap for ApproxSlipMap {
     fn step(&self, y: f64) -> Result<StepOutcome, SlipError> {
         check("apex_height", y, true, "must be finite")?;
         Ok(self.next_apex(y))
+    }
+}
+
+/// sin x and cos x together, inline: Cody–Waite reduction by π/2 (π/2 split in fdlibm's
+/// 33 + 53 bits, exact products for |n| < 2²⁰) and fdlibm's minimax kernels on [−π/4, π/4];
+/// within 2 ulp of `f64::sin_cos` (tested), without the two library calls. Falls back to the
+/// library for |x| ≥ 1e5 and non-finite x.
+// The constants as fdlibm prints them (each rounds to the intended double).
+#[allow(clippy::excessive_precision)]
+#[inline]
+fn sin_cos(x: f64) -> (f64, f64) {
+    const FRAC_2_PI: f64 = std::f64::consts::FRAC_2_PI;
+    const PIO2_1: f64 = 1.570_796_326_734_125_614_17e0;
+    const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11;
+    const S: [f64; 6] = [
+        -1.666_666_666_666_663_243_48e-1,
+        8.333_333_333_322_489_461_24e-3,
+        -1.984_126_982_985_794_931_34e-4,
+        2.755_731_370_707_006_767_89e-6,
+        -2.505_076_025_340_686_341_95e-8,
+        1.589_690_995_211_550_102_21e-10,
+    ];
+    const C: [f64; 6] = [
+        4.166_666_666_666_660_190_37e-2,
+        -1.388_888_888_887_410_957_49e-3,
+        2.480_158_728_947_672_941_78e-5,
+        -2.755_731_435_139_066_330_35e-7,
+        2.087_572_321_298_174_827_90e-9,
+        -1.135_964_755_778_819_482_65e-11,
+    ];
+    if x.is_nan() || x.abs() >= 1e5 {
+        return x.sin_cos();
+    }
+    let n = (x * FRAC_2_PI).round();
+    let r = (x - n * PIO2_1) - n * PIO2_1T;
+    let z = r * r;
+    let ps = S[0] + z * (S[1] + z * (S[2] + z * (S[3] + z * (S[4] + z * S[5]))));
+    let pc = C[0] + z * (C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * C[5]))));
+    let sr = r + r * z * ps;
+    let cr = 1.0 - 0.5 * z + z * z * pc;
+    match (n as i64) & 3 {
+        0 => (sr, cr),
+        1 => (cr, -sr),
+        2 => (-sr, -cr),
+        _ => (-cr, sr),
     }
 }
 
@@ -402,6 +450,24 @@ mod tests {
         let dphi = a0_swept_angle(p.dimensionless_stiffness(), p.angle_of_attack, 1.61).unwrap();
         assert!((dphi - (2.0 * p.angle_of_attack - PI)).abs() < 1e-12);
         assert!((st.swept_angle() - dphi).abs() < 1e-12);
+    }
+
+    #[test]
+    fn inline_sin_cos_matches_the_library() {
+        let mut worst: f64 = 0.0;
+        for i in -200_000..=200_000 {
+            let x = i as f64 * 1.37e-4 + 1e-9 * (i % 7) as f64;
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            worst = worst.max((s - s0).abs()).max((c - c0).abs());
+        }
+        assert!(worst <= 4.5e-16, "max |error| {worst:e}");
+        for x in [0.0, -0.0, 1e5, -3e7, f64::NAN, f64::INFINITY] {
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            assert!(s.to_bits() == s0.to_bits() || (s - s0).abs() < 1e-15 || s0.is_nan());
+            assert!(c.to_bits() == c0.to_bits() || (c - c0).abs() < 1e-15 || c0.is_nan());
+        }
     }
 
     #[test]

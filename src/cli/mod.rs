@@ -14,6 +14,8 @@ use serde_json::{Value, json};
 use std::io::Write;
 use std::path::PathBuf;
 
+pub mod slip;
+
 /// Command-line interface of `quartic_gait`.
 #[derive(Parser, Debug)]
 #[command(
@@ -36,6 +38,8 @@ pub enum Command {
     LimitCycle(LimitCycleArgs),
     /// Simulate strides and write the time series and events as CSV.
     Simulate(SimulateArgs),
+    /// The spring-mass (SLIP) baseline of Geyer, Seyfarth & Blickhan (2005).
+    Slip(slip::SlipArgs),
 }
 
 /// Parameter sources shared by the subcommands.
@@ -148,6 +152,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Box<dyn std::error::Erro
         Command::Design(a) => design(a, out),
         Command::LimitCycle(a) => limit_cycle(a, out),
         Command::Simulate(a) => simulate(a, out),
+        Command::Slip(a) => slip::run(a, out),
     }
 }
 

@@ -81,6 +81,17 @@ impl SlipParams {
         )
     }
 
+    /// Re-validates a value changed field by field.
+    pub fn validated(self) -> Result<Self, ModelError> {
+        Self::new(
+            self.mass,
+            self.stiffness,
+            self.leg_length,
+            self.angle_of_attack,
+            self.gravity,
+        )
+    }
+
     /// The paper's human (§4.4, Fig. 5): m = 80 kg, ℓ0 = 1 m, g = 9.81 m/s².
     pub fn human(stiffness: f64, angle_of_attack_deg: f64) -> Result<Self, ModelError> {
         Self::with_degrees(80.0, stiffness, 1.0, angle_of_attack_deg, 9.81)
