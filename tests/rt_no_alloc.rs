@@ -9,11 +9,17 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    // Only the thread under test counts (the harness's own threads allocate too).
+    static COUNTING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
 
 // SAFETY: forwards to the system allocator and only counts calls.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        if COUNTING.with(|c| c.get()) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -38,6 +44,7 @@ fn realtime_advance_does_not_allocate() {
     // A new δ mid-run is part of the real-time path too.
     let p2 = RunningParams::marathon().with_amplitude(0.1247).unwrap();
     let before = ALLOCATIONS.load(Ordering::SeqCst);
+    COUNTING.with(|c| c.set(true));
     let mut n_events = 0;
     for k in 1..=20_000u32 {
         events.clear();
@@ -48,6 +55,7 @@ fn realtime_advance_does_not_allocate() {
         }
         std::hint::black_box(sim.sample());
     }
+    COUNTING.with(|c| c.set(false));
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     assert_eq!(after - before, 0, "allocations in the real-time path");
     assert!(n_events > 200, "the run crossed many events ({n_events})");

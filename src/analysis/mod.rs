@@ -6,6 +6,8 @@ pub mod floquet;
 pub mod oscillation;
 pub mod regulation;
 pub mod saltation;
+pub mod slip;
+pub mod slip_approx;
 
 pub use apex_map::{
     ApexMap, Convergence, LimitCycle, SHOOTING_TOLERANCE, StrideMetrics, fixed_point,

@@ -18,6 +18,8 @@ use serde_json::{Value, json};
 use std::io::Write;
 use std::path::PathBuf;
 
+pub mod slip;
+
 /// Command-line interface of `quartic_gait`.
 #[derive(Parser, Debug)]
 #[command(
@@ -42,6 +44,8 @@ pub enum Command {
     Simulate(SimulateArgs),
     /// Find the amplitude δ whose limit cycle runs at a target speed (§V-B).
     SpeedRegulate(SpeedRegulateArgs),
+    /// The spring-mass (SLIP) baseline of Geyer, Seyfarth & Blickhan (2005).
+    Slip(slip::SlipArgs),
 }
 
 /// Arguments of `speed-regulate`.
@@ -169,6 +173,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Box<dyn std::error::Erro
         Command::LimitCycle(a) => limit_cycle(a, out),
         Command::Simulate(a) => simulate(a, out),
         Command::SpeedRegulate(a) => speed_regulate(a, out),
+        Command::Slip(a) => slip::run(a, out),
     }
 }
 
