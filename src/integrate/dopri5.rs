@@ -64,12 +64,12 @@ pub struct Tolerance {
 }
 
 impl Tolerance {
-    /// The default used by the tests and the node: rtol = 1e-12, atol = 1e-13. This keeps the
+    /// The default used by the tests and the node: rtol = 1e-11, atol = 1e-12. With DOP853 this keeps the
     /// event times within 1e-9 s and the adaptive and real-time trajectories within 1e-8 m
     /// after 100 strides (see `tests/realtime_mode.rs`).
     pub const DEFAULT: Tolerance = Tolerance {
-        rtol: 1e-12,
-        atol: 1e-13,
+        rtol: 1e-11,
+        atol: 1e-12,
     };
 }
 
