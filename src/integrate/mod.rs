@@ -171,6 +171,10 @@ pub fn advance_monitored<const N: usize, I: DenseIntegrator<N>, S: VectorField<N
         let t0 = ig.t();
         let x0 = *ig.x();
         ig.step(sys, t_end)?;
+        if guards.is_empty() && monitors.is_empty() {
+            continue;
+        }
+        let samples = StepSamples::of(ig, t0, &x0);
         let stop = if guards.is_empty() {
             None
         } else {
@@ -179,14 +183,13 @@ pub fn advance_monitored<const N: usize, I: DenseIntegrator<N>, S: VectorField<N
             } else {
                 None
             };
-            earliest_crossing(ig, guards, t0, &x0, start)?
+            earliest_crossing(ig, guards, &samples, start)?
         };
         if !monitors.is_empty() {
             report_monitors(
                 ig,
                 monitors,
-                t0,
-                &x0,
+                &samples,
                 stop.map_or(ig.t(), |c| c.t),
                 on_monitor,
             )?;
@@ -203,62 +206,84 @@ pub fn advance_monitored<const N: usize, I: DenseIntegrator<N>, S: VectorField<N
     })
 }
 
+/// The guard-scan samples of one step: its two ends and `SCAN_POINTS − 1` interior points of
+/// the dense output, computed once and shared by all guards and monitors.
+struct StepSamples<const N: usize> {
+    ts: [f64; SCAN_POINTS + 1],
+    xs: [Vector<N>; SCAN_POINTS + 1],
+}
+
+impl<const N: usize> StepSamples<N> {
+    fn of<I: DenseIntegrator<N>>(ig: &I, t0: f64, x0: &Vector<N>) -> Self {
+        let t1 = ig.t();
+        let mut ts = [t1; SCAN_POINTS + 1];
+        let mut xs = [*ig.x(); SCAN_POINTS + 1];
+        ts[0] = t0;
+        xs[0] = *x0;
+        for k in 1..SCAN_POINTS {
+            ts[k] = t0 + (t1 - t0) * k as f64 / SCAN_POINTS as f64;
+            xs[k] = ig.interpolate(ts[k]);
+        }
+        Self { ts, xs }
+    }
+}
+
+/// Locates a crossing of guard `g` (index `gi`) bracketed by [ta, tb] on the dense output, to
+/// machine precision; returns it at the post-crossing end of the final bracket (where the guard
+/// has fired for sure, so a scan restarted there never finds it again).
+fn locate<const N: usize, I: DenseIntegrator<N>>(
+    ig: &I,
+    g: &dyn Guard<N>,
+    gi: usize,
+    (ta, tb): (f64, f64),
+    (ga, gb): (f64, f64),
+) -> Result<Crossing<N>, IntegrateError> {
+    let root = crate::math::roots::brent(|t| g.value(t, &ig.interpolate(t)), ta, tb, ga, gb)
+        .ok_or(IntegrateError::RootNotConverged {
+            guard: gi,
+            t_lo: ta,
+            t_hi: tb,
+        })?;
+    Ok(Crossing {
+        guard: gi,
+        t: root.hi,
+        x: ig.interpolate(root.hi),
+    })
+}
+
 /// Finds every monitor crossing on (t0, t_stop] of the last step (one per sub-interval) and
 /// reports them in time order.
 fn report_monitors<const N: usize, I: DenseIntegrator<N>>(
     ig: &I,
     monitors: &[&dyn Guard<N>],
-    t0: f64,
-    x0: &Vector<N>,
+    samples: &StepSamples<N>,
     t_stop: f64,
     on_monitor: &mut dyn FnMut(Crossing<N>),
 ) -> Result<(), IntegrateError> {
-    let t1 = ig.t();
+    let (ts, xs) = (&samples.ts, &samples.xs);
     let mut found = [None::<Crossing<N>>; MAX_MONITOR_CROSSINGS];
     let mut n = 0;
     for (gi, g) in monitors.iter().enumerate() {
-        let mut ta = t0;
-        let mut ga = g.value(t0, x0);
+        let mut ga = g.value(ts[0], &xs[0]);
         for k in 1..=SCAN_POINTS {
-            let tb = if k == SCAN_POINTS {
-                t1
-            } else {
-                t0 + (t1 - t0) * k as f64 / SCAN_POINTS as f64
-            };
-            let xb = if k == SCAN_POINTS {
-                *ig.x()
-            } else {
-                ig.interpolate(tb)
-            };
-            let gb = g.value(tb, &xb);
+            if ts[k - 1] >= t_stop {
+                break;
+            }
+            let gb = g.value(ts[k], &xs[k]);
             if g.direction().fires(ga, gb) {
-                let root =
-                    crate::math::roots::brent(|t| g.value(t, &ig.interpolate(t)), ta, tb, ga, gb)
-                        .ok_or(IntegrateError::RootNotConverged {
-                        guard: gi,
-                        t_lo: ta,
-                        t_hi: tb,
-                    })?;
-                if root.hi <= t_stop && n < MAX_MONITOR_CROSSINGS {
-                    found[n] = Some(Crossing {
-                        guard: gi,
-                        t: root.hi,
-                        x: ig.interpolate(root.hi),
-                    });
+                let c = locate(ig, *g, gi, (ts[k - 1], ts[k]), (ga, gb))?;
+                if c.t <= t_stop && n < MAX_MONITOR_CROSSINGS {
+                    found[n] = Some(c);
                     n += 1;
                 }
             }
-            ta = tb;
             ga = gb;
         }
     }
     let found = &mut found[..n];
     found.sort_unstable_by(|a, b| {
-        let (ta, tb) = (
-            a.map_or(f64::INFINITY, |c| c.t),
-            b.map_or(f64::INFINITY, |c| c.t),
-        );
-        ta.total_cmp(&tb)
+        let key = |c: &Option<Crossing<N>>| c.map_or(f64::INFINITY, |c| c.t);
+        key(a).total_cmp(&key(b))
     });
     found.iter().flatten().for_each(|c| on_monitor(*c));
     Ok(())
@@ -273,25 +298,16 @@ fn report_monitors<const N: usize, I: DenseIntegrator<N>>(
 fn earliest_crossing<const N: usize, I: DenseIntegrator<N>>(
     ig: &I,
     guards: &[&dyn Guard<N>],
-    t0: f64,
-    x0: &Vector<N>,
+    samples: &StepSamples<N>,
     mut start: Option<&mut [f64]>,
 ) -> Result<Option<Crossing<N>>, IntegrateError> {
-    let t1 = ig.t();
-    let mut ts = [t1; SCAN_POINTS + 1];
-    let mut xs = [*ig.x(); SCAN_POINTS + 1];
-    ts[0] = t0;
-    xs[0] = *x0;
-    for k in 1..SCAN_POINTS {
-        ts[k] = t0 + (t1 - t0) * k as f64 / SCAN_POINTS as f64;
-        xs[k] = ig.interpolate(ts[k]);
-    }
+    let (ts, xs) = (&samples.ts, &samples.xs);
     let mut best: Option<Crossing<N>> = None;
     for (gi, g) in guards.iter().enumerate() {
         let dir = g.direction();
         let mut ga = match &start {
             Some(v) => v[gi],
-            None => g.value(t0, x0),
+            None => g.value(ts[0], &xs[0]),
         };
         for k in 1..=SCAN_POINTS {
             let (ta, tb) = (ts[k - 1], ts[k]);
@@ -305,21 +321,9 @@ fn earliest_crossing<const N: usize, I: DenseIntegrator<N>>(
                 v[gi] = gb;
             }
             if dir.fires(ga, gb) {
-                let root =
-                    crate::math::roots::brent(|t| g.value(t, &ig.interpolate(t)), ta, tb, ga, gb)
-                        .ok_or(IntegrateError::RootNotConverged {
-                        guard: gi,
-                        t_lo: ta,
-                        t_hi: tb,
-                    })?;
-                // The post-crossing end of the bracket: the guard has fired there for sure.
-                let t_star = root.hi;
-                if best.is_none_or(|b| t_star < b.t) {
-                    best = Some(Crossing {
-                        guard: gi,
-                        t: t_star,
-                        x: ig.interpolate(t_star),
-                    });
+                let c = locate(ig, *g, gi, (ta, tb), (ga, gb))?;
+                if best.is_none_or(|b| c.t < b.t) {
+                    best = Some(c);
                 }
                 break;
             }
