@@ -2,7 +2,8 @@
 //! tolerance, and the marathon fixed point by Newton shooting.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use quartic_gait::analysis::fixed_point;
+use quartic_gait::analysis::floquet::apex_stability;
+use quartic_gait::analysis::{SHOOTING_TOLERANCE, fixed_point};
 use quartic_gait::integrate::Tolerance;
 use quartic_gait::model::running::RunningParams;
 use quartic_gait::sim::RunningSim;
@@ -31,6 +32,13 @@ fn strides(c: &mut Criterion) {
     g.throughput(Throughput::Elements(1));
     g.bench_function("fixed point (Newton shooting)", |b| {
         b.iter(|| fixed_point(p, Some((5.46, 0.92))).expect("fixed point"))
+    });
+    g.bench_function("fixed point + Floquet multipliers (variational)", |b| {
+        b.iter(|| {
+            let lc = fixed_point(p, Some((5.46, 0.92))).expect("fixed point");
+            apex_stability(&p, lc.fixed_point[1], lc.apex_height, SHOOTING_TOLERANCE)
+                .expect("stability")
+        })
     });
     g.finish();
 }
