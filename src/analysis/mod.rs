@@ -3,6 +3,7 @@
 
 pub mod apex_map;
 pub mod floquet;
+pub mod hopper;
 pub mod oscillation;
 pub mod regulation;
 pub mod saltation;

@@ -14,6 +14,9 @@ use serde_json::{Value, json};
 use std::io::Write;
 use std::path::PathBuf;
 
+mod hopper;
+pub use hopper::HopperArgs;
+
 /// Command-line interface of `quartic_gait`.
 #[derive(Parser, Debug)]
 #[command(
@@ -36,6 +39,8 @@ pub enum Command {
     LimitCycle(LimitCycleArgs),
     /// Simulate strides and write the time series and events as CSV.
     Simulate(SimulateArgs),
+    /// Periodic orbit and Floquet multipliers of the Zelei–Insperger two-mass hopper.
+    Hopper(hopper::HopperArgs),
 }
 
 /// Parameter sources shared by the subcommands.
@@ -148,6 +153,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Box<dyn std::error::Erro
         Command::Design(a) => design(a, out),
         Command::LimitCycle(a) => limit_cycle(a, out),
         Command::Simulate(a) => simulate(a, out),
+        Command::Hopper(a) => hopper::run(a, out),
     }
 }
 

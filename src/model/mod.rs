@@ -14,6 +14,7 @@ pub mod hop;
 pub mod oscillator;
 pub mod parameterization;
 pub mod running;
+pub mod two_mass_hopper;
 
 /// A vector field ẋ = f(t, x) of dimension `N`.
 pub trait VectorField<const N: usize> {
