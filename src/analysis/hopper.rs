@@ -473,6 +473,31 @@ mod tests {
     }
 
     #[test]
+    fn saltation_failures_name_the_transition() {
+        let u = Vector2::new(1.0, 1.0);
+        assert_eq!(
+            HopperError::from_saltation(
+                SaltationError::Grazing { rate: 0.0 },
+                Transition::Touchdown,
+                &u
+            ),
+            HopperError::Grazing {
+                transition: Transition::Touchdown,
+                rate: 0.0
+            }
+        );
+        let e = HopperError::from_saltation(SaltationError::NoCrossing, Transition::Liftoff, &u);
+        assert!(matches!(
+            e,
+            HopperError::NoTransition {
+                transition: Transition::Liftoff,
+                ..
+            }
+        ));
+        assert!(e.to_string().contains("liftoff"));
+    }
+
+    #[test]
     fn eigenvalues_of_a_rotation_are_complex() -> Result<(), HopperError> {
         let mut m = Matrix::<4>::identity() * 0.5;
         m[(0, 1)] = -0.3;
