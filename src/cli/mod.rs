@@ -18,6 +18,8 @@ use serde_json::{Value, json};
 use std::io::Write;
 use std::path::PathBuf;
 
+mod hopper;
+pub use hopper::HopperArgs;
 pub mod slip;
 
 /// Command-line interface of `quartic_gait`.
@@ -46,6 +48,8 @@ pub enum Command {
     SpeedRegulate(SpeedRegulateArgs),
     /// The spring-mass (SLIP) baseline of Geyer, Seyfarth & Blickhan (2005).
     Slip(slip::SlipArgs),
+    /// Periodic orbit and Floquet multipliers of the Zelei–Insperger two-mass hopper.
+    Hopper(hopper::HopperArgs),
 }
 
 /// Arguments of `speed-regulate`.
@@ -174,6 +178,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Box<dyn std::error::Erro
         Command::Simulate(a) => simulate(a, out),
         Command::SpeedRegulate(a) => speed_regulate(a, out),
         Command::Slip(a) => slip::run(a, out),
+        Command::Hopper(a) => hopper::run(a, out),
     }
 }
 

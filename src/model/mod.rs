@@ -15,6 +15,7 @@ pub mod oscillator;
 pub mod parameterization;
 pub mod running;
 pub mod slip;
+pub mod two_mass_hopper;
 
 /// A vector field ẋ = f(t, x) of dimension `N`.
 pub trait VectorField<const N: usize> {
