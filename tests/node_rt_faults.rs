@@ -55,10 +55,7 @@ fn ticks_allocate_nothing_after_warm_up() {
     // A new target mid-run (schedule_params, then a parameter switch at an apex) inside the
     // counted window.
     let q = p.params.with_amplitude(0.125).expect("amplitude");
-    io.targets.write(Target {
-        params: q,
-        commanded_speed: 4.0,
-    });
+    io.targets.write(Target::fixed(q, 4.0));
     COUNT.with(|c| c.set(true));
     for k in 500..3500 {
         core.run_due(core.deadline_ns(k));
@@ -137,10 +134,7 @@ fn new_amplitude_takes_effect_at_the_next_apex() {
     while io.samples.pop().is_ok() {}
     while io.events.pop().is_ok() {}
     let q = p.params.with_amplitude(0.13).expect("amplitude");
-    io.targets.write(Target {
-        params: q,
-        commanded_speed: 4.2,
-    });
+    io.targets.write(Target::fixed(q, 4.2));
     let mut samples = Vec::new();
     let mut apexes = Vec::new();
     for k in 150..2000 {

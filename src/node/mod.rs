@@ -1,9 +1,16 @@
 //! The ROS 2 node (feature `ros`): the real-time loop of [`crate::rt`] on DDS via ros2-client.
 //!
 //! Threads: the loop (`qg-rt`, no DDS, no lock), the publisher (`qg-pub`: drains the loop's
-//! queues and writes every topic), the limit-cycle worker (`qg-lc`: Newton shooting for each new
-//! parameter set, off the loop), the smol executor running the Spinner (discovery, parameter
-//! services, rosout), and the main thread taking `cmd_vel`, `cmd_amplitude` and `/clock`.
+//! queues and writes every topic), the analysis worker (`qg-lc`, off the loop: Newton shooting
+//! for each new parameter set, and the speed controller for each `cmd_vel`), the smol executor
+//! running the Spinner (discovery, parameter services, rosout), and the main thread taking
+//! `cmd_vel`, `cmd_amplitude` and `/clock`.
+//!
+//! Speed regulation: an accepted `cmd_vel` asks the worker for a [`SpeedController`] (the
+//! feed-forward δ(v_c) and the linearized apex map, tens of ms); the worker hands it to the loop
+//! in the [`Target`] slot, and the loop sets δ from it at every apex. A target that δ cannot
+//! reach is rejected (counted, warned) and the gait keeps what it runs. A δ command
+//! (`cmd_amplitude` or the `amplitude` parameter) turns regulation off until the next `cmd_vel`.
 //!
 //! Topics (names relative to the node's namespace, remappable; QoS in [`qos`]):
 //! `leg_force` (WrenchStamped), `com_odom` (Odometry), `gait_state`, `gait_events`,
@@ -29,6 +36,7 @@ use ros2_client::{
     RosoutRaw,
 };
 
+use crate::analysis::regulation::SpeedController;
 use crate::model::running::RunningParams;
 use crate::ros::RosMessage;
 use crate::ros::msg::diagnostic_msgs::DiagnosticArray;
@@ -108,13 +116,30 @@ pub(crate) struct Counters {
     pub non_finite: AtomicU64,
 }
 
+/// Work for the analysis thread (the latest submitted wins).
+#[derive(Clone, Copy, Debug)]
+struct Job {
+    /// Number of the submission; a result is applied only if no newer job was submitted.
+    generation: u64,
+    /// The model parameters.
+    params: RunningParams,
+    /// `Some(v)`: build a speed controller for v; `None`: the limit cycle of `params`.
+    speed: Option<f64>,
+    /// Whether a `cmd_vel` asked for it (a failure is then a rejected command).
+    from_cmd_vel: bool,
+}
+
 /// The non-RT command state: what the loop should run, and the writers of its slots.
 pub(crate) struct Control {
     pub config: NodeConfig,
     target: Target,
+    /// The speed regulation asked for (the latest accepted `cmd_vel`; `None` after a δ command);
+    /// the loop runs it once the worker has built its controller.
+    speed_request: Option<f64>,
+    generation: u64,
     targets: SlotWriter<Target>,
     resets: SlotWriter<ResetPoint>,
-    limit_cycle: mpsc::Sender<RunningParams>,
+    jobs: mpsc::Sender<Job>,
 }
 
 impl Control {
@@ -124,18 +149,183 @@ impl Control {
         self.resets.flush();
     }
 
+    /// Whether the loop runs under the speed controller.
+    pub fn regulating(&self) -> bool {
+        self.target.controller.is_some()
+    }
+
     fn send_target(&mut self) {
         self.targets.write(self.target);
     }
 
-    /// Applies a validated configuration change.
+    fn submit(&mut self, params: RunningParams, speed: Option<f64>, from_cmd_vel: bool) {
+        self.generation += 1;
+        let _ = self.jobs.send(Job {
+            generation: self.generation,
+            params,
+            speed,
+            from_cmd_vel,
+        });
+    }
+
+    /// Applies a validated configuration change. A new δ turns speed regulation off; other new
+    /// model parameters under regulation rebuild the controller for them (the current one runs
+    /// until then).
     fn apply(&mut self, new: NodeConfig) {
         if new.model != self.config.model {
-            self.target.params = new.model;
-            self.send_target();
-            let _ = self.limit_cycle.send(new.model);
+            if new.model.amplitude != self.config.model.amplitude {
+                self.speed_request = None;
+            }
+            match self.speed_request {
+                Some(v) => self.submit(new.model, Some(v), false),
+                None => {
+                    self.target = Target::fixed(new.model, self.target.commanded_speed);
+                    self.send_target();
+                    self.submit(new.model, None, false);
+                }
+            }
         }
         self.config = new;
+    }
+
+    /// An accepted `cmd_amplitude`: δ fixed from the next apex, speed regulation off (also when
+    /// δ equals the configured one, and a controller still being built is discarded).
+    fn command_amplitude(&mut self, params: RunningParams) {
+        self.speed_request = None;
+        self.target = Target::fixed(params, self.target.commanded_speed);
+        self.send_target();
+        self.submit(params, None, false);
+        self.config.model = params;
+    }
+
+    /// An accepted `cmd_vel` speed: asks the worker for a controller.
+    fn request_speed(&mut self, v: f64) {
+        if self.speed_request == Some(v) {
+            return;
+        }
+        self.speed_request = Some(v);
+        self.submit(self.config.model, Some(v), true);
+    }
+}
+
+/// Rejected commands: counted, and warned about on `/rosout` at most once a second (with the
+/// count of the others), from any thread.
+pub(crate) struct Rejections {
+    counters: Arc<Counters>,
+    inner: Mutex<RejectLog>,
+}
+
+struct RejectLog {
+    log: Logger,
+    last_warn: Option<Instant>,
+    suppressed: u64,
+}
+
+impl Rejections {
+    fn new(counters: Arc<Counters>, log: Logger) -> Self {
+        Self {
+            counters,
+            inner: Mutex::new(RejectLog {
+                log,
+                last_warn: None,
+                suppressed: 0,
+            }),
+        }
+    }
+
+    fn reject(&self, topic: &str, why: &str) {
+        self.counters.rejected.fetch_add(1, Ordering::Relaxed);
+        let mut r = lock(&self.inner);
+        let now = Instant::now();
+        if r.last_warn
+            .is_some_and(|t| now.duration_since(t) < Duration::from_secs(1))
+        {
+            r.suppressed += 1;
+            return;
+        }
+        let more = if r.suppressed > 0 {
+            format!(" ({} more rejected since the last warning)", r.suppressed)
+        } else {
+            String::new()
+        };
+        r.log.log(
+            LogLevel::Warn,
+            &format!("rejected {topic} command: {why}{more}"),
+        );
+        r.last_warn = Some(now);
+        r.suppressed = 0;
+    }
+}
+
+/// One job of the analysis thread: computes without the lock, then applies the result if no
+/// newer job was submitted meanwhile.
+fn run_job(job: Job, control: &Mutex<Control>, rejections: &Rejections, log: &Logger) {
+    let current = |c: &Control| c.generation == job.generation;
+    if let Some(v) = job.speed {
+        match SpeedController::new(&job.params, v) {
+            Ok(ctl) => {
+                let mut c = lock(control);
+                if current(&c) {
+                    c.target = Target::regulated(ctl);
+                    c.send_target();
+                    c.resets.write(ResetPoint::of_controller(&ctl));
+                    drop(c);
+                    log.log(
+                        LogLevel::Info,
+                        &format!(
+                            "speed regulation at {v} m/s: feed-forward δ = {:.5} m, d(ẋ*)/dδ = {:.3} m/s per m",
+                            ctl.gait().params.amplitude,
+                            ctl.gait().sensitivity[0]
+                        ),
+                    );
+                }
+                return;
+            }
+            Err(e) if job.from_cmd_vel => {
+                rejections.reject(
+                    "cmd_vel",
+                    &format!("{e}; the gait keeps its current amplitude"),
+                );
+                let mut c = lock(control);
+                if current(&c) {
+                    // Back to what the loop runs.
+                    c.speed_request = c.target.controller.map(|k| k.commanded());
+                }
+                return;
+            }
+            Err(e) => {
+                let mut c = lock(control);
+                if !current(&c) {
+                    return;
+                }
+                c.speed_request = None;
+                c.target = Target::fixed(job.params, c.target.commanded_speed);
+                c.send_target();
+                drop(c);
+                log.log(
+                    LogLevel::Warn,
+                    &format!(
+                        "speed regulation at {v} m/s is not possible with the new parameters ({e}); running them at their amplitude, regulation off"
+                    ),
+                );
+            }
+        }
+    }
+    match ResetPoint::limit_cycle(job.params) {
+        Ok(point) => {
+            let mut c = lock(control);
+            c.resets.write(point);
+            if current(&c) && !c.regulating() {
+                c.target.commanded_speed = point.speed;
+                c.send_target();
+            }
+        }
+        Err(e) => log.log(
+            LogLevel::Warn,
+            &format!(
+                "no limit cycle for the new parameters ({e}); a fall would reset to the previous one"
+            ),
+        ),
     }
 }
 
@@ -260,16 +450,15 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
 
     let (core, io) = rt_pair(start, start.speed, config.rate_hz, Capacities::default())
         .map_err(|e| NodeError::Config(e.to_string()))?;
-    let (lc_tx, lc_rx) = mpsc::channel::<RunningParams>();
+    let (job_tx, job_rx) = mpsc::channel::<Job>();
     let control = Arc::new(Mutex::new(Control {
         config: config.clone(),
-        target: Target {
-            params: config.model,
-            commanded_speed: start.speed,
-        },
+        target: Target::fixed(config.model, start.speed),
+        speed_request: None,
+        generation: 0,
         targets: io.targets,
         resets: io.resets,
-        limit_cycle: lc_tx,
+        jobs: job_tx,
     }));
 
     let mut options = NodeOptions::new()
@@ -369,6 +558,10 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
     }
 
     let counters = Arc::new(Counters::default());
+    let rejections = Arc::new(Rejections::new(
+        counters.clone(),
+        Logger::new(&node, min_level),
+    ));
     let stats = io.stats.clone();
     let publisher = publish::PublishLoop {
         pubs,
@@ -388,31 +581,22 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
         .name("qg-pub".into())
         .spawn(move || publisher.run())?;
 
-    // Limit cycles for new parameters, off the loop: the latest request wins.
+    // Limit cycles and speed controllers, off the loop: the latest request wins.
     let lc_control = control.clone();
     let lc_log = Logger::new(&node, min_level);
+    let lc_rejections = rejections.clone();
     let lc_stop = stop.clone();
     let lc_thread = std::thread::Builder::new()
         .name("qg-lc".into())
         .spawn(move || {
             while !lc_stop.load(Ordering::Relaxed) {
-                let Ok(mut p) = lc_rx.recv_timeout(Duration::from_millis(100)) else {
+                let Ok(mut job) = job_rx.recv_timeout(Duration::from_millis(100)) else {
                     continue;
                 };
-                while let Ok(q) = lc_rx.try_recv() {
-                    p = q;
+                while let Ok(newer) = job_rx.try_recv() {
+                    job = newer;
                 }
-                match ResetPoint::limit_cycle(p) {
-                    Ok(point) => {
-                        lock(&lc_control).resets.write(point);
-                    }
-                    Err(e) => lc_log.log(
-                        LogLevel::Warn,
-                        &format!(
-                            "no limit cycle for the new parameters ({e}); a fall would reset to the previous one"
-                        ),
-                    ),
-                }
+                run_job(job, &lc_control, &lc_rejections, &lc_log);
             }
         })?;
 
@@ -432,12 +616,9 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
         ),
     );
 
-    let mut commands = Commands {
+    let commands = Commands {
         control: control.clone(),
-        counters: counters.clone(),
-        log: Logger::new(&node, min_level),
-        last_warn: None,
-        suppressed: 0,
+        rejections,
     };
     smol::block_on(async {
         let mut vel = pin!(cmd_vel.async_stream());
@@ -471,67 +652,30 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
     Ok(summary)
 }
 
-/// Handles `cmd_vel` and `cmd_amplitude`: checks, counts and warns, then updates the target.
+/// Handles `cmd_vel` and `cmd_amplitude`: checks, counts and warns, then updates the target
+/// (`cmd_vel` through the analysis worker, which may still reject an unreachable speed).
 struct Commands {
     control: Arc<Mutex<Control>>,
-    counters: Arc<Counters>,
-    log: Logger,
-    last_warn: Option<Instant>,
-    suppressed: u64,
+    rejections: Arc<Rejections>,
 }
 
 impl Commands {
-    fn reject(&mut self, topic: &str, why: &str) {
-        self.counters.rejected.fetch_add(1, Ordering::Relaxed);
-        // At most one warning per second under a flood, with the count of the others.
-        let now = Instant::now();
-        if self
-            .last_warn
-            .is_some_and(|t| now.duration_since(t) < Duration::from_secs(1))
-        {
-            self.suppressed += 1;
-            return;
-        }
-        let more = if self.suppressed > 0 {
-            format!(
-                " ({} more rejected since the last warning)",
-                self.suppressed
-            )
-        } else {
-            String::new()
-        };
-        self.log.log(
-            LogLevel::Warn,
-            &format!("rejected {topic} command: {why}{more}"),
-        );
-        self.last_warn = Some(now);
-        self.suppressed = 0;
-    }
-
-    fn speed(&mut self, v: f64) {
+    fn speed(&self, v: f64) {
         let limits = lock(&self.control).config.limits;
         match check_speed(v, limits) {
-            Ok(v) => {
-                let mut c = lock(&self.control);
-                c.target.commanded_speed = v;
-                c.send_target();
-            }
-            Err(e) => self.reject("cmd_vel", &e.to_string()),
+            Ok(v) => lock(&self.control).request_speed(v),
+            Err(e) => self.rejections.reject("cmd_vel", &e.to_string()),
         }
     }
 
-    fn amplitude(&mut self, delta: f64) {
+    fn amplitude(&self, delta: f64) {
         let result = {
             let mut c = lock(&self.control);
             let model = c.config.model;
-            check_amplitude(delta, &model).map(|p| {
-                let mut new = c.config.clone();
-                new.model = p;
-                c.apply(new);
-            })
+            check_amplitude(delta, &model).map(|p| c.command_amplitude(p))
         };
         if let Err(e) = result {
-            self.reject("cmd_amplitude", &e.to_string());
+            self.rejections.reject("cmd_amplitude", &e.to_string());
         }
     }
 }

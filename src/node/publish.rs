@@ -37,6 +37,16 @@ pub(crate) enum StampOrigin {
 }
 
 impl StampOrigin {
+    /// The ROS time now for messages not tied to a tick (`/diagnostics`): the system time, or
+    /// with `use_sim_time` the latest `/clock` value (0 before the first, as rclcpp's sim time).
+    fn now(&self) -> Option<Time> {
+        let ns = match self {
+            StampOrigin::Fixed(_) => crate::rt::clock::system_time_ns(),
+            StampOrigin::Sim(feed) => feed.latest_ns().unwrap_or(0),
+        };
+        Time::from_nanos(ns).ok()
+    }
+
     /// The ROS time of loop time `t` [s]: origin + round(t·1e9) ns.
     fn stamp(&self, t: f64) -> Option<Time> {
         let origin = match self {
@@ -416,9 +426,10 @@ impl PublishLoop {
     }
 
     fn publish_diagnostics(&self, w: &Timing, elapsed: f64, last: Option<&TickRecord>) {
-        let Some(stamp) = Time::from_nanos(crate::rt::clock::system_time_ns()).ok() else {
+        let Some(stamp) = self.origin.now() else {
             return;
         };
+        let regulating = lock(&self.control).regulating();
         let achieved = if elapsed > 0.0 {
             w.ticks as f64 / elapsed
         } else {
@@ -474,6 +485,14 @@ impl PublishLoop {
                 kv("faults", RtStats::get(&self.stats.faults).to_string()),
                 kv("commanded_speed", format!("{commanded:.4}")),
                 kv("actual_speed", format!("{actual:.4}")),
+                kv(
+                    "speed_regulation",
+                    if regulating { "on" } else { "off" }.into(),
+                ),
+                kv(
+                    "regulated_strides",
+                    RtStats::get(&self.stats.regulated_strides).to_string(),
+                ),
                 kv(
                     "publish_errors",
                     self.counters

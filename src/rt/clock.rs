@@ -97,6 +97,12 @@ impl SimClockFeed {
         self.0.latest.store(ns, Ordering::Release);
     }
 
+    /// The latest simulated time received [ns since the ROS epoch], if any.
+    pub fn latest_ns(&self) -> Option<i64> {
+        let v = self.0.latest.load(Ordering::Acquire);
+        (v != UNSET).then_some(v)
+    }
+
     /// The first simulated time received (the loop's origin) [ns], if any.
     pub fn origin_ns(&self) -> Option<i64> {
         let v = self.0.origin.load(Ordering::Acquire);
@@ -178,5 +184,6 @@ mod tests {
         feed.set(5_001_000_000);
         assert_eq!(c.wait_until(1_000_000), Some(1_000_000));
         assert_eq!(feed.origin_ns(), Some(5_000_000_000));
+        assert_eq!(feed.latest_ns(), Some(5_001_000_000));
     }
 }

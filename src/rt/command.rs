@@ -1,5 +1,6 @@
 //! Command checks, done on the I/O side so that a bad value never reaches the model.
 
+use crate::analysis::regulation::SpeedController;
 use crate::analysis::{AnalysisError, fixed_point};
 use crate::model::ModelError;
 use crate::model::running::RunningParams;
@@ -67,13 +68,40 @@ pub fn check_amplitude(value: f64, params: &RunningParams) -> Result<RunningPara
     Ok(params.with_amplitude(value)?)
 }
 
-/// What the loop should run: the parameters (applied at the next apex) and the commanded speed.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// What the loop should run: the parameters (applied at the next apex), the commanded speed and,
+/// when speed regulation is on, the stride-to-stride controller.
+#[derive(Clone, Copy, Debug)]
 pub struct Target {
-    /// Model parameters.
+    /// Model parameters (with regulation on: the feed-forward gait's, δ = δ(v_c)).
     pub params: RunningParams,
-    /// Commanded forward speed [m/s] (reported; the speed controller is a later issue).
+    /// Commanded forward speed [m/s]: the `cmd_vel` target with regulation on, else the speed of
+    /// the limit cycle of `params` (what the fixed δ runs at).
     pub commanded_speed: f64,
+    /// Speed regulation: at each apex the loop sets δ for the coming stride to
+    /// `controller.amplitude(speed, height)` (a few flops, no allocation). `None`: δ stays at
+    /// `params.amplitude`. Built off the loop (`SpeedController::new`, tens of ms).
+    pub controller: Option<SpeedController>,
+}
+
+impl Target {
+    /// A fixed-δ target (no speed regulation).
+    pub fn fixed(params: RunningParams, commanded_speed: f64) -> Self {
+        Self {
+            params,
+            commanded_speed,
+            controller: None,
+        }
+    }
+
+    /// A speed-regulated target: the feed-forward parameters and the commanded speed come from
+    /// the controller.
+    pub fn regulated(controller: SpeedController) -> Self {
+        Self {
+            params: controller.gait().params,
+            commanded_speed: controller.commanded(),
+            controller: Some(controller),
+        }
+    }
 }
 
 /// An apex state on a limit cycle, where the loop restarts after a fall.
@@ -96,6 +124,16 @@ impl ResetPoint {
             speed: lc.fixed_point[1],
             height: lc.apex_height,
         })
+    }
+
+    /// The apex of the controller's feed-forward limit cycle (already computed: no work).
+    pub fn of_controller(controller: &SpeedController) -> Self {
+        let g = controller.gait();
+        Self {
+            params: g.params,
+            speed: g.cycle.fixed_point[1],
+            height: g.cycle.apex_height,
+        }
     }
 }
 

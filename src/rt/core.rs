@@ -4,9 +4,10 @@
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use crate::analysis::regulation::SpeedController;
 use crate::integrate::Tolerance;
 use crate::model::running::RunningParams;
-use crate::sim::{Event, EventBuffer, EventKind, RunningSim, Sample, SimError};
+use crate::sim::{Event, EventBuffer, EventKind, EventSink, RunningSim, Sample, SimError};
 
 use super::command::{ResetPoint, Target};
 use super::handoff::{SlotReader, SlotWriter, latest_slot, queue};
@@ -16,6 +17,8 @@ use super::handoff::{SlotReader, SlotWriter, latest_slot, queue};
 pub const MAX_CATCH_UP: u32 = 1000;
 /// Events one tick can hold (a 1 ms tick has at most a few).
 const EVENTS_PER_TICK: usize = 16;
+/// Most simulator events in one tick before it is a fault (as `RunningSim::advance_to`).
+const MAX_EVENTS_PER_TICK: usize = 64;
 
 /// Why the loop reset the model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -103,8 +106,11 @@ pub struct RtStats {
     pub event_drops: AtomicU64,
     /// Faults (falls and model errors), each followed by a reset.
     pub faults: AtomicU64,
-    /// Parameter targets the model refused (should stay 0: the I/O side checks them first).
+    /// Parameter targets the model refused (should stay 0: the I/O side checks them first),
+    /// including a regulated δ outside (α, ℓ0) (the stride then keeps its δ).
     pub refused_targets: AtomicU64,
+    /// Apexes at which the speed controller set δ for the coming stride.
+    pub regulated_strides: AtomicU64,
 }
 
 impl RtStats {
@@ -156,6 +162,7 @@ pub struct RtCore {
     k: u64,
     scheduled: RunningParams,
     commanded_speed: f64,
+    controller: Option<SpeedController>,
     reset: ResetPoint,
     fallback: ResetPoint,
     x_offset: f64,
@@ -202,6 +209,7 @@ pub fn rt_pair(
         k: 0,
         scheduled: start.params,
         commanded_speed,
+        controller: None,
         reset: start,
         fallback: start,
         x_offset: 0.0,
@@ -275,7 +283,11 @@ impl RtCore {
         let started = std::time::Instant::now();
         if let Some(target) = self.targets.latest() {
             self.commanded_speed = target.commanded_speed;
-            if target.params != self.scheduled {
+            // Regulation turned off: the fixed δ replaces the controller's at the next apex even
+            // if the parameters equal the scheduled (feed-forward) ones.
+            let unregulated = self.controller.is_some() && target.controller.is_none();
+            self.controller = target.controller;
+            if target.params != self.scheduled || unregulated {
                 // Applied by the simulator at the next apex, so the leg force stays continuous.
                 match self.sim.schedule_params(target.params) {
                     Ok(()) => self.scheduled = target.params,
@@ -313,7 +325,7 @@ impl RtCore {
     fn advance(&mut self, t: f64) {
         for attempt in 0..3 {
             self.buf.clear();
-            let result = self.sim.advance_to(t, &mut self.buf);
+            let result = self.advance_sim(t);
             let mut fault = result.as_ref().err().map(Fault::of);
             let mut fall_at = None;
             for e in self.buf.iter() {
@@ -365,6 +377,47 @@ impl RtCore {
                 Err(_) => continue,
             }
         }
+    }
+
+    /// `RunningSim::advance_to` event by event, so that at each apex (the state is there, in
+    /// flight, the leg force zero) the speed controller, if any, sets δ for the coming stride
+    /// before the simulator goes on: the result is the same whatever the tick grid.
+    fn advance_sim(&mut self, t: f64) -> Result<(), SimError> {
+        for _ in 0..MAX_EVENTS_PER_TICK {
+            if self.sim.t() >= t {
+                return Ok(());
+            }
+            if let Some(e) = self.sim.next_event(t)? {
+                self.buf.push(e);
+                match e.kind {
+                    EventKind::Fall => return Ok(()),
+                    EventKind::Apex => self.regulate(&e)?,
+                    _ => {}
+                }
+            }
+        }
+        if self.sim.t() >= t {
+            Ok(())
+        } else {
+            Err(SimError::TooManyEvents { t })
+        }
+    }
+
+    /// At an apex: δ for the stride starting here from the controller (a few flops).
+    fn regulate(&mut self, apex: &Event) -> Result<(), SimError> {
+        let Some(ctl) = &self.controller else {
+            return Ok(());
+        };
+        let delta = ctl.amplitude(apex.x[1], apex.x[2] - self.sim.floor());
+        match self.sim.params().with_amplitude(delta) {
+            Ok(p) => {
+                self.sim.set_params_in_flight(p)?;
+                RtStats::add(&self.stats.regulated_strides, 1);
+            }
+            // δ outside (α, ℓ0): the stride keeps its δ.
+            Err(_) => RtStats::add(&self.stats.refused_targets, 1),
+        }
+        Ok(())
     }
 
     /// Hands over this tick's touchdown, liftoff and apex events (the fall is sent by
