@@ -1,10 +1,12 @@
 //! The loop under faults and commands, without DDS: a fall emits FALL and the model restarts
 //! on the limit cycle and keeps running; new parameters take effect at the next apex (so the
-//! force stays continuous); the ticks allocate nothing after warm-up (Drake's LimitMalloc).
+//! force stays continuous); the ticks allocate nothing after warm-up (Drake's LimitMalloc), also
+//! at apexes where the speed controller sets δ.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use quartic_gait::analysis::regulation::SpeedController;
 use quartic_gait::model::running::RunningParams;
 use quartic_gait::rt::{Capacities, Fault, ResetPoint, RtStats, Target, rt_pair};
 use quartic_gait::sim::{EventKind, Phase};
@@ -56,13 +58,24 @@ fn ticks_allocate_nothing_after_warm_up() {
     // counted window.
     let q = p.params.with_amplitude(0.125).expect("amplitude");
     io.targets.write(Target::fixed(q, 4.0));
+    // Then a cmd_vel: the speed controller is built here, off the loop; the loop's apexes under
+    // it (δ from the controller, set_params_in_flight) are counted too.
+    let ctl = SpeedController::new(&q, 5.0).expect("controller");
     COUNT.with(|c| c.set(true));
     for k in 500..3500 {
         core.run_due(core.deadline_ns(k));
+        while io.samples.pop().is_ok() {}
+        if k == 2000 {
+            io.targets.write(Target::regulated(ctl));
+        }
     }
     COUNT.with(|c| c.set(false));
     assert_eq!(ALLOCS.load(Ordering::SeqCst), 0, "the loop allocated");
     assert_eq!(RtStats::get(&io.stats.sample_drops), 0);
+    assert!(
+        RtStats::get(&io.stats.regulated_strides) >= 3,
+        "controller-driven apexes in the counted window"
+    );
 }
 
 #[test]

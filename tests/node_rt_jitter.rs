@@ -7,10 +7,13 @@
 
 use std::collections::VecDeque;
 
+use quartic_gait::analysis::regulation::SpeedController;
 use quartic_gait::model::running::RunningParams;
 use quartic_gait::rt::{
-    Capacities, Clock, EventRecord, ResetPoint, RtOptions, RtStats, RtThread, TickRecord, rt_pair,
+    Capacities, Clock, EventRecord, ResetPoint, RtOptions, RtStats, RtThread, Target, TickRecord,
+    rt_pair,
 };
+use quartic_gait::sim::EventKind;
 
 const RATE_HZ: f64 = 1000.0;
 const TICKS: u64 = 4000;
@@ -53,10 +56,22 @@ fn drain(io: &mut quartic_gait::rt::RtIo) -> (Vec<TickRecord>, Vec<EventRecord>)
     (s, e)
 }
 
+/// A `cmd_vel` of 5.0 m/s: the speed controller, built off the loop.
+fn regulated() -> Target {
+    Target::regulated(SpeedController::new(&RunningParams::marathon(), 5.0).expect("controller"))
+}
+
 /// Unjittered: one wake-up exactly at each deadline.
 fn reference() -> (Vec<TickRecord>, Vec<EventRecord>) {
+    reference_with(None)
+}
+
+fn reference_with(target: Option<Target>) -> (Vec<TickRecord>, Vec<EventRecord>) {
     let p = start();
     let (mut core, mut io) = rt_pair(p, p.speed, RATE_HZ, caps()).expect("core");
+    if let Some(t) = target {
+        io.targets.write(t);
+    }
     for k in 0..TICKS {
         assert_eq!(core.run_due(core.deadline_ns(k)), 1);
     }
@@ -94,9 +109,28 @@ fn assert_same(a: &[TickRecord], b: &[TickRecord], ea: &[EventRecord], eb: &[Eve
 
 #[test]
 fn jittered_wakeups_publish_the_same_states_at_the_same_stamps() {
-    let (ra, ea) = reference();
+    jittered(None);
+}
+
+#[test]
+fn jittered_wakeups_under_speed_regulation_publish_the_same_states() {
+    // δ is set at each exact apex from the apex state, so it too is independent of wake-ups.
+    let (samples, events) = jittered(Some(regulated()));
+    let deltas: std::collections::BTreeSet<u64> = samples
+        .iter()
+        .map(|r| r.sample.amplitude.to_bits())
+        .collect();
+    assert!(deltas.len() >= 5, "the controller changed δ at every apex");
+    assert!(events.iter().any(|e| e.event.kind == EventKind::Apex));
+}
+
+fn jittered(target: Option<Target>) -> (Vec<TickRecord>, Vec<EventRecord>) {
+    let (ra, ea) = reference_with(target);
     let p = start();
     let (mut core, mut io) = rt_pair(p, p.speed, RATE_HZ, caps()).expect("core");
+    if let Some(t) = target {
+        io.targets.write(t);
+    }
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
     let mut wakeups = 0;
     while core.next_tick() < TICKS {
@@ -113,6 +147,10 @@ fn jittered_wakeups_publish_the_same_states_at_the_same_stamps() {
     assert_eq!(RtStats::get(&io.stats.ticks), TICKS);
     assert!(rb.iter().any(|r| r.lateness_ns > 1_000_000));
     assert_same(&ra, &rb, &ea, &eb);
+    if target.is_some() {
+        assert!(RtStats::get(&io.stats.regulated_strides) >= 5);
+    }
+    (rb, eb)
 }
 
 /// A virtual clock whose every wake-up is late by a random delay up to 2 ms.
