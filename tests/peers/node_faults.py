@@ -35,6 +35,7 @@ def test_sim_time_drives_the_loop():
     peer = q.Peer()
     clock_w = peer.writer("clock", q.Clock, q.qos_reliable(1))
     states_r = peer.reader("gait_state", q.GaitState, q.qos_reliable(5000))
+    diag_r = peer.reader("diagnostics", q.DiagnosticArray)
     t0 = 1000 * 1_000_000_000
     with q.NodeProcess(args=["--ros-args", "-p", "use_sim_time:=true"]) as node:
         q.wait_until(lambda: clock_w.get_matched_subscriptions() and states_r.get_matched_publications(), 20,
@@ -51,7 +52,14 @@ def test_sim_time_drives_the_loop():
             time.sleep(0.0025)
         time.sleep(0.5)
         states = q.collect(states_r, 0.5)
+        diags = q.collect(diag_r, 1.2)
         assert node.alive(), node.log()
+    # /diagnostics is stamped with sim time too: 0 before the first /clock (as rclcpp), then the
+    # latest /clock value; never the system time.
+    dstamps = [q.stamp_ns(d.header) for d in diags]
+    assert dstamps, "no diagnostics"
+    assert all(d == 0 or t0 <= d <= last for d in dstamps), dstamps
+    assert any(t0 <= d <= last for d in dstamps), dstamps
     ns = [q.stamp_ns(s.header) for s in states]
     assert ns, "no samples under sim time"
     assert ns[0] == t0
