@@ -9,7 +9,9 @@
 //! The thread never allocates, locks or calls DDS: commands arrive through latest-value slots
 //! ([`handoff::latest_slot`]), samples and events leave through bounded SPSC queues that count
 //! drops. Commands are checked before they are sent ([`command`]) and take effect at the next
-//! apex (`schedule_params`). A fall or a model error emits a `Fall` event and restarts the model
+//! apex (`schedule_params`). With speed regulation on, the [`Target`] carries a
+//! `SpeedController` (built off the loop) and the loop sets δ from it at every exact apex
+//! (`set_params_in_flight`: in flight the leg force is zero). A fall or a model error emits a `Fall` event and restarts the model
 //! at the apex of the current limit cycle ([`ResetPoint`]); the loop keeps running.
 //!
 //! [`RtCore`] holds all of this without a thread or a clock, so a test can drive it with any
