@@ -20,6 +20,7 @@ pub mod model;
 #[cfg(feature = "ros")]
 pub mod node;
 pub mod params;
+pub mod plot;
 pub mod ros;
 pub mod rt;
 pub mod sim;

@@ -8,6 +8,7 @@ pub mod regulation;
 pub mod saltation;
 pub mod slip;
 pub mod slip_approx;
+pub mod stability_map;
 
 pub use apex_map::{
     ApexMap, Convergence, LimitCycle, SHOOTING_TOLERANCE, StrideMetrics, fixed_point,

@@ -18,7 +18,9 @@ use serde_json::{Value, json};
 use std::io::Write;
 use std::path::PathBuf;
 
+pub mod plot;
 pub mod slip;
+pub mod stability_map;
 
 /// Command-line interface of `quartic_gait`.
 #[derive(Parser, Debug)]
@@ -46,6 +48,10 @@ pub enum Command {
     SpeedRegulate(SpeedRegulateArgs),
     /// The spring-mass (SLIP) baseline of Geyer, Seyfarth & Blickhan (2005).
     Slip(slip::SlipArgs),
+    /// Draw a figure of the papers (PNG or SVG).
+    Plot(plot::PlotArgs),
+    /// Sweep two parameters: stability per cell, as a table, CSV and a heat map.
+    StabilityMap(stability_map::StabilityMapArgs),
 }
 
 /// Arguments of `speed-regulate`.
@@ -174,6 +180,8 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Box<dyn std::error::Erro
         Command::Simulate(a) => simulate(a, out),
         Command::SpeedRegulate(a) => speed_regulate(a, out),
         Command::Slip(a) => slip::run(a, out),
+        Command::Plot(a) => plot::run(a, out),
+        Command::StabilityMap(a) => stability_map::run(a, out),
     }
 }
 
