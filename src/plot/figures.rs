@@ -408,6 +408,7 @@ fn apex_convergence(p: RunningParams) -> Result<Panels, PlotError> {
 
 fn force(base: RunningParams) -> Result<Panels, PlotError> {
     let (mut ft, mut fx) = (Vec::new(), Vec::new());
+    let mut f_top: f64 = 0.0;
     for (i, eps) in [1.0, 5.0, 15.0, 30.0].into_iter().enumerate() {
         let p = RunningParams {
             energy_regulation: eps,
@@ -466,6 +467,7 @@ fn force(base: RunningParams) -> Result<Panels, PlotError> {
             lc.metrics.period * 1e3,
             lc.metrics.peak_force
         );
+        f_top = f_top.max(lc.metrics.peak_force);
         ft.push(Series::new(label.clone(), a, color(i), Style::Line(2)));
         fx.push(Series::new(label, b, color(i), Style::Line(2)));
     }
@@ -480,6 +482,7 @@ fn force(base: RunningParams) -> Result<Panels, PlotError> {
                 x_label: "time since touchdown [ms]".into(),
                 y_label: "leg force ‖f‖ [N]".into(),
                 series: ft,
+                y_range: Some((-0.02 * f_top, 1.4 * f_top)),
                 legend: Legend::UpperRight,
                 ..Panel::default()
             },
@@ -488,6 +491,7 @@ fn force(base: RunningParams) -> Result<Panels, PlotError> {
                 x_label: "leg compression Δℓ [cm]".into(),
                 y_label: "leg force ‖f‖ [N]".into(),
                 series: fx,
+                y_range: Some((-0.02 * f_top, 1.4 * f_top)),
                 legend: Legend::UpperLeft,
                 ..Panel::default()
             },
@@ -553,58 +557,84 @@ fn slip_return_map() -> Result<Panels, PlotError> {
             unstable.push((y / l0, y / l0));
         }
     }
-    // A cobweb from a disturbed apex.
-    let mut web = Vec::new();
-    let mut y = 0.95 * l0;
-    web.push((y / l0, y / l0));
-    for _ in 0..8 {
-        let Some(z) = step_a(y) else { break };
-        web.push((y / l0, z / l0));
-        web.push((z / l0, z / l0));
-        y = z;
+    // Steps from disturbed apexes inside the basin (between the landing height and the
+    // unstable fixed point).
+    let upper = unstable.first().map_or(0.95 * l0, |q| q.0 * l0);
+    let mut webs = Vec::new();
+    for (i, y0) in [lo + 0.3 * (upper - lo), lo + 0.9 * (upper - lo)]
+        .into_iter()
+        .enumerate()
+    {
+        let mut web = vec![(y0 / l0, y0 / l0)];
+        let mut y = y0;
+        for _ in 0..8 {
+            let Some(z) = step_a(y) else { break };
+            web.push((y / l0, z / l0));
+            web.push((z / l0, z / l0));
+            y = z;
+        }
+        webs.push(Series::new(
+            format!("steps from y0 = {:.3} ℓ0", y0 / l0),
+            web,
+            color(2 + i),
+            Style::Line(1),
+        ));
     }
-    let mut series = vec![
-        Series::new(
-            "y_{i+1} = y_i",
-            vec![(lo / l0, lo / l0), (hi / l0, hi / l0)],
-            GREY,
-            Style::Dashed,
-        ),
+    let diag = Series::new(
+        "y_{i+1} = y_i",
+        vec![(lo / l0, lo / l0), (hi / l0, hi / l0)],
+        GREY,
+        Style::Dashed,
+    );
+    let mut full = vec![
+        diag,
         Series::new("approximate map, eq. (26)", ca, color(0), Style::Line(2)),
         Series::new("numerical map (DOP853)", cn, color(1), Style::Line(1)),
-        Series::new("steps from y0 = 0.95 ℓ0", web, color(2), Style::Line(1)),
     ];
-    if !stable.is_empty() {
-        series.push(Series::new(
-            "stable fixed point",
-            stable,
-            BLACK,
-            Style::Open,
-        ));
+    let mut zoom = full.clone();
+    zoom.extend(webs);
+    for s in [&mut full, &mut zoom] {
+        if !stable.is_empty() {
+            s.push(Series::new(
+                "stable fixed point",
+                stable.clone(),
+                BLACK,
+                Style::Open,
+            ));
+        }
+        if !unstable.is_empty() {
+            s.push(Series::new(
+                "unstable fixed point",
+                unstable.clone(),
+                BLACK,
+                Style::Filled,
+            ));
+        }
     }
-    if !unstable.is_empty() {
-        series.push(Series::new(
-            "unstable fixed point",
-            unstable,
-            BLACK,
-            Style::Filled,
-        ));
-    }
+    let z1 = (lo + 1.6 * (upper - lo)) / l0;
     Ok(Panels {
         title: format!(
             "SLIP apex return map (Geyer et al. 2005, Fig. 4): α0 = {angle}°, Ẽs = {e_tilde}, k̃ = {k_tilde} (k = {k:.0} N/m, m = {m} kg, ℓ0 = {l0} m)"
         ),
-        panels: vec![Panel {
-            caption: format!(
-                "landing height ℓ0·sin α0 = {:.3} m to E_s/(m·g) = {:.3} m",
-                lo, hi
-            ),
-            x_label: "apex height y_i / ℓ0".into(),
-            y_label: "next apex height y_{i+1} / ℓ0".into(),
-            series,
-            x_range: Some((lo / l0, hi / l0)),
-            y_range: Some((lo / l0, hi / l0)),
-            legend: Legend::UpperLeft,
-        }],
+        panels: vec![
+            Panel {
+                caption: format!("landing height ℓ0·sin α0 = {lo:.3} m to E_s/(m·g) = {hi:.3} m"),
+                x_label: "apex height y_i / ℓ0".into(),
+                y_label: "next apex height y_{i+1} / ℓ0".into(),
+                series: full,
+                x_range: Some((lo / l0, hi / l0)),
+                y_range: Some((lo / l0, hi / l0)),
+                legend: Legend::UpperLeft,
+            },
+            Panel {
+                caption: "magnified: the basin of the stable fixed point".into(),
+                x_label: "apex height y_i / ℓ0".into(),
+                y_label: "next apex height y_{i+1} / ℓ0".into(),
+                series: zoom,
+                x_range: Some((lo / l0, z1)),
+                y_range: Some((lo / l0, z1)),
+                legend: Legend::UpperLeft,
+            },
+        ],
     })
 }

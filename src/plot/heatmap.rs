@@ -73,8 +73,7 @@ fn extent(a: &Axis) -> (f64, f64, f64) {
 
 impl Figure for HeatMap {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
-        let (_, h) = root.dim_in_pixel();
-        let root = root.titled(&self.title, (FAMILY, (h / 28).clamp(14, 40)))?;
+        let root = root.titled(&self.title, (FAMILY, super::title_size(root, &self.title)))?;
         let areas = root.split_evenly((1, self.panels.len().max(1)));
         for (p, area) in self.panels.iter().zip(areas.iter()) {
             draw_heat(p, area)?;
@@ -89,7 +88,7 @@ fn draw_heat<DB: DrawingBackend>(
 ) -> Result<(), PlotError> {
     let (w, h) = area.dim_in_pixel();
     let font = (h / 40).clamp(11, 28);
-    let (main, bar) = area.split_horizontally(w * 80 / 100);
+    let (main, bar) = area.split_horizontally(w * 89 / 100);
     let (x0, x1, dx) = extent(&p.x);
     let (y0, y1, dy) = extent(&p.y);
     let mut chart = ChartBuilder::on(&main)

@@ -236,15 +236,20 @@ pub struct Panels {
 
 impl Figure for Panels {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
-        let (_, h) = root.dim_in_pixel();
-        let title_px = (h / 28).clamp(14, 40);
-        let root = root.titled(&self.title, (FAMILY, title_px))?;
+        let root = root.titled(&self.title, (FAMILY, title_size(root, &self.title)))?;
         let areas = root.split_evenly((1, self.panels.len().max(1)));
         for (panel, area) in self.panels.iter().zip(areas.iter()) {
             draw_panel(panel, area)?;
         }
         Ok(())
     }
+}
+
+/// A title font size that fits `text` across the width of `area` [px].
+pub fn title_size<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, text: &str) -> u32 {
+    let (w, h) = area.dim_in_pixel();
+    let chars = text.chars().count().max(1) as u32;
+    (h / 28).min(w * 95 / (56 * chars)).clamp(10, 40)
 }
 
 /// Draws one panel on `area`.
