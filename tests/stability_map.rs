@@ -31,7 +31,10 @@ fn stable_interval(axis: Axis, stable: &[bool], inside: f64) -> (f64, f64) {
     while b + 1 < stable.len() && stable[b + 1] {
         b += 1;
     }
-    assert!(a > 0 && b + 1 < stable.len(), "the stable interval reaches the grid's end");
+    assert!(
+        a > 0 && b + 1 < stable.len(),
+        "the stable interval reaches the grid's end"
+    );
     (axis.value(a), axis.value(b))
 }
 

@@ -492,7 +492,7 @@ fn quartic_report(
             title: labels.title.clone(),
             panels: vec![
                 HeatPanel {
-                    caption: "largest Floquet multiplier |λ|max of the apex map".into(),
+                    caption: "|λ|max of the apex map".into(),
                     x_label: x_label.clone(),
                     y_label: y_label.clone(),
                     x: map.x,
@@ -504,7 +504,7 @@ fn quartic_report(
                 },
                 HeatPanel {
                     caption: format!(
-                        "strides survived from the disturbed start (ẋ·{:+}%, h {:+} m)",
+                        "strides survived, start ẋ {:+} %, h {:+} m",
                         d.speed * 100.0,
                         d.height
                     ),
@@ -519,7 +519,7 @@ fn quartic_report(
                         .collect(),
                     scale: (0.0, d.strides as f64),
                     scale_label: "strides".into(),
-                    missing: "invalid parameters".into(),
+                    missing: "invalid".into(),
                 },
             ],
         };

@@ -88,11 +88,14 @@ fn draw_heat<DB: DrawingBackend>(
 ) -> Result<(), PlotError> {
     let (w, h) = area.dim_in_pixel();
     let font = (h / 40).clamp(11, 28);
-    let (main, bar) = area.split_horizontally(w * 89 / 100);
+    let (main, bar) = area.split_horizontally(w.saturating_sub((font * 7).max(w / 9)));
     let (x0, x1, dx) = extent(&p.x);
     let (y0, y1, dy) = extent(&p.y);
     let mut chart = ChartBuilder::on(&main)
-        .caption(&p.caption, (FAMILY, font + 2))
+        .caption(
+            format!("{} (grey: {})", p.caption, p.missing),
+            (FAMILY, font + 2),
+        )
         .margin(font)
         .x_label_area_size(font * 3)
         .y_label_area_size(font * 4 + 10)
@@ -122,12 +125,12 @@ fn draw_heat<DB: DrawingBackend>(
     }))?;
     // Colour bar.
     let mut cb = ChartBuilder::on(&bar)
-        .caption(format!("grey: {}", p.missing), (FAMILY, font - 1))
+        .caption(" ", (FAMILY, font + 2))
         .margin(font)
-        .margin_left(2)
+        .margin_left(0)
+        .margin_right(font * 3)
         .x_label_area_size(font * 3)
-        .y_label_area_size(0)
-        .right_y_label_area_size(font * 4)
+        .y_label_area_size(font * 5)
         .build_cartesian_2d(0.0..1.0, lo..lo + span)?;
     cb.configure_mesh()
         .disable_mesh()

@@ -302,12 +302,10 @@ pub fn draw_panel<DB: DrawingBackend>(
             let style = s.style;
             anno.label(label.as_str()).legend(move |(x, y)| {
                 let none = c.mix(0.0).stroke_width(0);
-                let (seg1, seg2, dot): (Vec<(i32, i32)>, Vec<(i32, i32)>, ShapeStyle) = match style
-                {
-                    Style::Line(_) | Style::Dashed if style == Style::Dashed => {
-                        (vec![(0, 0), (7, 0)], vec![(12, 0), (19, 0)], none)
-                    }
-                    Style::Line(_) | Style::Dashed => (vec![(0, 0), (19, 0)], vec![], none),
+                type Seg = Vec<(i32, i32)>;
+                let (seg1, seg2, dot): (Seg, Seg, ShapeStyle) = match style {
+                    Style::Dashed => (vec![(0, 0), (7, 0)], vec![(12, 0), (19, 0)], none),
+                    Style::Line(_) => (vec![(0, 0), (19, 0)], vec![], none),
                     Style::Open => (vec![], vec![], c.stroke_width(2)),
                     Style::Filled => (vec![], vec![], c.filled()),
                 };
