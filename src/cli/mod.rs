@@ -20,7 +20,9 @@ use std::path::PathBuf;
 
 mod hopper;
 pub use hopper::HopperArgs;
+pub mod plot;
 pub mod slip;
+pub mod stability_map;
 
 /// Command-line interface of `quartic_gait`.
 #[derive(Parser, Debug)]
@@ -50,6 +52,10 @@ pub enum Command {
     Slip(slip::SlipArgs),
     /// Periodic orbit and Floquet multipliers of the Zelei–Insperger two-mass hopper.
     Hopper(hopper::HopperArgs),
+    /// Draw a figure of the papers (PNG or SVG).
+    Plot(plot::PlotArgs),
+    /// Sweep two parameters: stability per cell, as a table, CSV and a heat map.
+    StabilityMap(stability_map::StabilityMapArgs),
 }
 
 /// Arguments of `speed-regulate`.
@@ -179,6 +185,8 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Box<dyn std::error::Erro
         Command::SpeedRegulate(a) => speed_regulate(a, out),
         Command::Slip(a) => slip::run(a, out),
         Command::Hopper(a) => hopper::run(a, out),
+        Command::Plot(a) => plot::run(a, out),
+        Command::StabilityMap(a) => stability_map::run(a, out),
     }
 }
 
