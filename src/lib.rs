@@ -12,6 +12,7 @@
 #![forbid(unsafe_code)]
 
 pub mod analysis;
+pub mod bag;
 pub mod cli;
 pub mod config;
 pub mod integrate;

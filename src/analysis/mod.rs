@@ -4,6 +4,7 @@
 pub mod apex_map;
 pub mod floquet;
 pub mod oscillation;
+pub mod perturb;
 pub mod regulation;
 pub mod saltation;
 pub mod slip;

@@ -18,6 +18,8 @@ use serde_json::{Value, json};
 use std::io::Write;
 use std::path::PathBuf;
 
+pub mod bag;
+pub mod perturb;
 pub mod slip;
 
 /// Command-line interface of `quartic_gait`.
@@ -46,6 +48,8 @@ pub enum Command {
     SpeedRegulate(SpeedRegulateArgs),
     /// The spring-mass (SLIP) baseline of Geyer, Seyfarth & Blickhan (2005).
     Slip(slip::SlipArgs),
+    /// Perturbation experiments: ground steps, pushes, parameter steps; strides to recover.
+    Perturb(perturb::PerturbArgs),
 }
 
 /// Arguments of `speed-regulate`.
@@ -151,8 +155,14 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = 1e-3)]
     pub dt: f64,
     /// Output CSV file (`-` for standard output).
-    #[arg(long)]
-    pub csv: PathBuf,
+    #[arg(long, required_unless_present = "bag")]
+    pub csv: Option<PathBuf>,
+    /// Also (or instead) write a rosbag2 directory (MCAP) of what the node would publish.
+    #[arg(long, value_name = "DIR")]
+    pub bag: Option<PathBuf>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub bag_options: bag::BagArgs,
 }
 
 fn parse_state(s: &str) -> Result<[f64; 4], String> {
@@ -174,6 +184,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Box<dyn std::error::Erro
         Command::Simulate(a) => simulate(a, out),
         Command::SpeedRegulate(a) => speed_regulate(a, out),
         Command::Slip(a) => slip::run(a, out),
+        Command::Perturb(a) => perturb::run(a, out),
     }
 }
 
@@ -449,6 +460,13 @@ fn simulate(a: SimulateArgs, out: &mut dyn Write) -> Result<(), Box<dyn std::err
     if a.strides == 0 {
         return Err("--strides must be at least 1".into());
     }
+    if let Some(dir) = &a.bag {
+        let csv_on_stdout = a.csv.as_ref().is_some_and(|c| c.as_os_str() == "-");
+        bag::write_bag(p, a.strides, a.dt, dir, &a.bag_options, csv_on_stdout, out)?;
+    }
+    let Some(csv) = &a.csv else {
+        return Ok(());
+    };
     let lc = fixed_point(p, None)?;
     let mut sim = RunningSim::at_apex(
         p,
@@ -457,11 +475,11 @@ fn simulate(a: SimulateArgs, out: &mut dyn Write) -> Result<(), Box<dyn std::err
         lc.apex_height,
         Tolerance::DEFAULT,
     )?;
-    let mut w: Box<dyn Write> = if a.csv.as_os_str() == "-" {
+    let mut w: Box<dyn Write> = if csv.as_os_str() == "-" {
         Box::new(std::io::BufWriter::new(out))
     } else {
-        let f = std::fs::File::create(&a.csv)
-            .map_err(|e| format!("cannot create {}: {e}", a.csv.display()))?;
+        let f = std::fs::File::create(csv)
+            .map_err(|e| format!("cannot create {}: {e}", csv.display()))?;
         Box::new(std::io::BufWriter::new(f))
     };
     writeln!(

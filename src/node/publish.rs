@@ -10,23 +10,21 @@ use hdrhistogram::Histogram;
 use ros2_client::Publisher;
 use ros2_client::ros2::LogLevel;
 
-use crate::ros::msg::builtin_interfaces::Time;
-use crate::ros::msg::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus, KeyValue};
-use crate::ros::msg::geometry_msgs::{
-    Point, Pose, PoseWithCovariance, Quaternion, Transform, TransformStamped, Twist,
-    TwistWithCovariance, Vector3, Wrench, WrenchStamped,
+use crate::ros::convert::{
+    LoopDiagnostics, diagnostics_message, event_message, finite_or_zero, tf_message, tick_messages,
 };
+use crate::ros::msg::builtin_interfaces::Time;
+use crate::ros::msg::diagnostic_msgs::DiagnosticArray;
+use crate::ros::msg::geometry_msgs::WrenchStamped;
 use crate::ros::msg::nav_msgs::Odometry;
 use crate::ros::msg::quartic_gait::{GaitEvent, GaitState};
-use crate::ros::msg::std_msgs::Header;
 use crate::ros::msg::tf2_msgs::TFMessage;
 use crate::rt::{EventRecord, RtStats, SimClockFeed, TickRecord};
-use crate::sim::{EventKind, Phase};
 
 use super::{Control, Counters, Logger, lock};
 
 /// Child frame of `com_odom` and `/tf`.
-pub const COM_FRAME: &str = "com";
+pub use crate::ros::convert::COM_FRAME;
 
 /// Where stamps start: t = 0 of the loop is this ROS time.
 pub(crate) enum StampOrigin {
@@ -160,124 +158,6 @@ pub(crate) struct PublishLoop {
     pub rate_hz: f64,
 }
 
-fn point(x: f64, z: f64) -> Point {
-    Point { x, y: 0.0, z }
-}
-fn vector(x: f64, z: f64) -> Vector3 {
-    Vector3 { x, y: 0.0, z }
-}
-fn finite_or_zero(v: f64) -> f64 {
-    if v.is_finite() { v } else { 0.0 }
-}
-
-/// The messages of one tick, all stamped t_k; `None` if any number is not finite.
-pub(crate) fn tick_messages(
-    r: &TickRecord,
-    stamp: Time,
-    frame: &str,
-) -> Option<(WrenchStamped, Odometry, GaitState)> {
-    let s = &r.sample;
-    let numbers = [
-        s.x[0],
-        s.x[1],
-        s.x[2],
-        s.x[3],
-        s.foot.x,
-        s.foot.y,
-        s.leg_length,
-        s.compression,
-        s.compression_rate,
-        s.force.x,
-        s.force.y,
-        s.stiffness,
-        s.damping,
-        s.rest_length,
-        s.amplitude,
-        s.energy_regulation,
-        r.commanded_speed,
-    ];
-    if numbers.iter().any(|v| !v.is_finite()) {
-        return None;
-    }
-    let header = Header {
-        stamp,
-        frame_id: frame.to_string(),
-    };
-    let wrench = WrenchStamped {
-        header: header.clone(),
-        wrench: Wrench {
-            force: vector(s.force.x, s.force.y),
-            torque: Vector3::default(),
-        },
-    };
-    let odom = Odometry {
-        header: header.clone(),
-        child_frame_id: COM_FRAME.into(),
-        pose: PoseWithCovariance {
-            pose: Pose {
-                position: point(s.x[0], s.x[2]),
-                orientation: Quaternion::default(),
-            },
-            covariance: [0.0; 36],
-        },
-        twist: TwistWithCovariance {
-            twist: Twist {
-                linear: vector(s.x[1], s.x[3]),
-                angular: Vector3::default(),
-            },
-            covariance: [0.0; 36],
-        },
-    };
-    let state = GaitState {
-        header,
-        phase: match s.phase {
-            Phase::Flight => GaitState::PHASE_FLIGHT,
-            Phase::Stance => GaitState::PHASE_STANCE,
-        },
-        stride_index: s.stride,
-        com_position: point(s.x[0], s.x[2]),
-        com_velocity: vector(s.x[1], s.x[3]),
-        foot_position: point(s.foot.x, s.foot.y),
-        leg_length: s.leg_length,
-        compression: s.compression,
-        compression_rate: s.compression_rate,
-        force: vector(s.force.x, s.force.y),
-        rest_length: s.rest_length,
-        stiffness: s.stiffness,
-        damping: s.damping,
-        amplitude: s.amplitude,
-        energy_regulation: s.energy_regulation,
-        commanded_speed: r.commanded_speed,
-        last_apex_speed: finite_or_zero(s.last_apex_speed),
-    };
-    Some((wrench, odom, state))
-}
-
-/// The message of one event, stamped with its exact time; non-finite numbers become 0.
-pub(crate) fn event_message(e: &EventRecord, stamp: Time, frame: &str) -> Option<GaitEvent> {
-    let ev = &e.event;
-    let kind = match ev.kind {
-        EventKind::Touchdown => GaitEvent::TOUCHDOWN,
-        EventKind::Liftoff => GaitEvent::LIFTOFF,
-        EventKind::Apex => GaitEvent::APEX,
-        EventKind::Fall => GaitEvent::FALL,
-        _ => return None,
-    };
-    let f = finite_or_zero;
-    Some(GaitEvent {
-        header: Header {
-            stamp,
-            frame_id: frame.to_string(),
-        },
-        kind,
-        stride_index: ev.stride,
-        com_position: point(f(ev.x[0]), f(ev.x[2])),
-        com_velocity: vector(f(ev.x[1]), f(ev.x[3])),
-        foot_position: point(f(ev.foot.x), f(ev.foot.y)),
-        touchdown_angle: f(ev.touchdown_angle),
-    })
-}
-
 impl PublishLoop {
     /// Runs until the stop flag is set; returns the run's summary.
     pub fn run(mut self) -> Summary {
@@ -379,16 +259,7 @@ impl PublishLoop {
             return;
         };
         if publish_tf {
-            let tf = TFMessage {
-                transforms: vec![TransformStamped {
-                    header: odom.header.clone(),
-                    child_frame_id: COM_FRAME.into(),
-                    transform: Transform {
-                        translation: vector(r.sample.x[0], r.sample.x[2]),
-                        rotation: Quaternion::default(),
-                    },
-                }],
-            };
+            let tf = tf_message(r, &odom.header);
             self.count_error(self.pubs.tf.publish(tf));
         }
         self.count_error(self.pubs.leg_force.publish(wrench));
@@ -425,71 +296,28 @@ impl PublishLoop {
             0.0
         };
         let overruns = RtStats::get(&self.stats.overruns);
-        let drops = RtStats::get(&self.stats.sample_drops) + RtStats::get(&self.stats.event_drops);
         let rejected = self.counters.rejected.load(Ordering::Relaxed);
         let (commanded, actual) = last
             .map(|r| (r.commanded_speed, finite_or_zero(r.sample.last_apex_speed)))
             .unwrap_or((0.0, 0.0));
-        let ok_rate = (achieved - self.rate_hz).abs() <= 0.01 * self.rate_hz;
-        let (level, message) = if !ok_rate {
-            (DiagnosticStatus::WARN, "tick rate off target")
-        } else if drops > 0 {
-            (DiagnosticStatus::WARN, "samples or events dropped")
-        } else {
-            (DiagnosticStatus::OK, "running")
+        let d = LoopDiagnostics {
+            rate_hz_target: self.rate_hz,
+            rate_hz_achieved: achieved,
+            jitter_p50_us: Timing::us(&w.wake, 0.5),
+            jitter_p99_us: Timing::us(&w.wake, 0.99),
+            jitter_max_us: Timing::max_us(&w.wake),
+            compute_p50_us: Timing::us(&w.compute, 0.5),
+            compute_p99_us: Timing::us(&w.compute, 0.99),
+            overruns,
+            dropped_samples: RtStats::get(&self.stats.sample_drops),
+            dropped_events: RtStats::get(&self.stats.event_drops),
+            rejected_commands: rejected,
+            faults: RtStats::get(&self.stats.faults),
+            commanded_speed: commanded,
+            actual_speed: actual,
+            publish_errors: self.counters.publish_errors.load(Ordering::Relaxed),
         };
-        let kv = |k: &str, v: String| KeyValue {
-            key: k.into(),
-            value: v,
-        };
-        let status = DiagnosticStatus {
-            level,
-            name: format!("{}: loop", self.hardware_id),
-            message: message.into(),
-            hardware_id: self.hardware_id.clone(),
-            values: vec![
-                kv("rate_hz_target", format!("{}", self.rate_hz)),
-                kv("rate_hz_achieved", format!("{achieved:.3}")),
-                kv("jitter_p50_us", format!("{:.1}", Timing::us(&w.wake, 0.5))),
-                kv("jitter_p99_us", format!("{:.1}", Timing::us(&w.wake, 0.99))),
-                kv("jitter_max_us", format!("{:.1}", Timing::max_us(&w.wake))),
-                kv(
-                    "compute_p50_us",
-                    format!("{:.1}", Timing::us(&w.compute, 0.5)),
-                ),
-                kv(
-                    "compute_p99_us",
-                    format!("{:.1}", Timing::us(&w.compute, 0.99)),
-                ),
-                kv("overruns", overruns.to_string()),
-                kv(
-                    "dropped_samples",
-                    RtStats::get(&self.stats.sample_drops).to_string(),
-                ),
-                kv(
-                    "dropped_events",
-                    RtStats::get(&self.stats.event_drops).to_string(),
-                ),
-                kv("rejected_commands", rejected.to_string()),
-                kv("faults", RtStats::get(&self.stats.faults).to_string()),
-                kv("commanded_speed", format!("{commanded:.4}")),
-                kv("actual_speed", format!("{actual:.4}")),
-                kv(
-                    "publish_errors",
-                    self.counters
-                        .publish_errors
-                        .load(Ordering::Relaxed)
-                        .to_string(),
-                ),
-            ],
-        };
-        let msg = DiagnosticArray {
-            header: Header {
-                stamp,
-                frame_id: String::new(),
-            },
-            status: vec![status],
-        };
+        let msg = diagnostics_message(stamp, &self.hardware_id, &d);
         self.count_error(self.pubs.diagnostics.publish(msg));
     }
 }

@@ -5,11 +5,15 @@
 //!   CDR is positional, so every struct lists its fields in the `.msg` order.
 //! - [`defs`]: the `.msg` texts (ours from `msg/`, the standard ones copied from ROS 2 Jazzy).
 //! - [`cdr`]: a `serde::Serializer` for plain little-endian CDR (XCDR1), as used by ROS 2 and bags.
+//! - [`convert`]: samples and events to messages (shared by the node and the bag writer).
+//! - [`msgdef`]: the concatenated definition of a type with its dependencies (rosbag2 schemas).
 //! - [`msgspec`]: a `.msg` parser; [`typehash`]: `RIHS01_…` type hashes (REP-2011).
 
 pub mod cdr;
+pub mod convert;
 pub mod defs;
 pub mod msg;
+pub mod msgdef;
 pub mod msgspec;
 pub mod typehash;
 

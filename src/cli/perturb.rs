@@ -1,0 +1,442 @@
+//! `perturb`: ground steps, pushes and parameter steps on the limit cycle; strides to recover
+//! or the failure; `--sweep-steps` for the largest step down and up survived.
+
+use super::ParamArgs;
+use crate::analysis::perturb::{
+    self, Experiment, Failure, Outcome, Perturbation, PushPhase, Report, StepLimit, StepSweep,
+};
+use crate::math::Vec2;
+use crate::params::ParameterValue;
+use clap::{Args, ValueEnum};
+use serde_json::{Value, json};
+use std::io::Write;
+use std::path::PathBuf;
+
+/// When a push is applied (`--phase`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PhaseArg {
+    /// At the apex of the stride after stride K.
+    Apex,
+    /// At its touchdown.
+    Touchdown,
+    /// At its maximum compression.
+    MidStance,
+    /// At its liftoff.
+    Liftoff,
+}
+
+/// Arguments of `perturb`.
+#[derive(Args, Debug)]
+pub struct PerturbArgs {
+    /// ROS 2 parameter file of the unperturbed gait; may repeat.
+    #[arg(long = "params-file", value_name = "FILE")]
+    pub params_file: Vec<PathBuf>,
+    /// Override a parameter of the unperturbed gait, `name:=value`; may repeat.
+    #[arg(long = "base", value_name = "NAME:=VALUE", value_parser = super::parse_param_override)]
+    pub base: Vec<(String, ParameterValue)>,
+    /// Ground step down [cm] at the next touchdown after stride K.
+    #[arg(long = "step-down", value_name = "CM")]
+    pub step_down: Option<f64>,
+    /// Ground step up [cm] at the next touchdown after stride K.
+    #[arg(long = "step-up", value_name = "CM")]
+    pub step_up: Option<f64>,
+    /// Horizontal push [N·s] (forward > 0) in the stride after stride K.
+    #[arg(long = "push-x", value_name = "NS", allow_hyphen_values = true)]
+    pub push_x: Option<f64>,
+    /// Vertical push [N·s] (up > 0) in the stride after stride K.
+    #[arg(long = "push-y", value_name = "NS", allow_hyphen_values = true)]
+    pub push_y: Option<f64>,
+    /// When the push is applied.
+    #[arg(long, value_enum, default_value = "apex")]
+    pub phase: PhaseArg,
+    /// Parameter step `name:=value` at the apex of stride K; may repeat.
+    #[arg(short = 'p', value_name = "NAME:=VALUE", value_parser = super::parse_param_override)]
+    pub param: Vec<(String, ParameterValue)>,
+    /// Sweep step heights: the largest step down and up survived, open loop and controlled.
+    #[arg(long = "sweep-steps")]
+    pub sweep_steps: bool,
+    /// Largest step of the sweep [cm].
+    #[arg(long = "sweep-max", value_name = "CM", default_value_t = 30.0)]
+    pub sweep_max: f64,
+    /// Grid increment of the sweep [cm].
+    #[arg(long = "sweep-increment", value_name = "CM", default_value_t = 1.0)]
+    pub sweep_increment: f64,
+    /// Bisection resolution of the sweep [cm].
+    #[arg(long = "sweep-resolution", value_name = "CM", default_value_t = 0.01)]
+    pub sweep_resolution: f64,
+    /// Unperturbed strides K before the perturbation.
+    #[arg(long = "at-stride", value_name = "K", default_value_t = 3)]
+    pub at_stride: usize,
+    /// Strides simulated after the perturbation.
+    #[arg(long = "max-strides", default_value_t = 300)]
+    pub max_strides: usize,
+    /// Recovery tolerance on |ẋ − ẋ*| [m/s] and |h − h*| [m].
+    #[arg(long, default_value_t = 1e-3)]
+    pub tol: f64,
+    /// Run the stride-to-stride speed controller (δ set at every apex, §V-B).
+    #[arg(long)]
+    pub controller: bool,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+type Res<T> = Result<T, Box<dyn std::error::Error>>;
+
+fn positive_cm(name: &str, v: f64) -> Res<f64> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v / 100.0)
+    } else {
+        Err(format!("{name} must be a finite height > 0 in cm, got {v}").into())
+    }
+}
+
+fn phase(p: PhaseArg) -> PushPhase {
+    match p {
+        PhaseArg::Apex => PushPhase::Apex,
+        PhaseArg::Touchdown => PushPhase::Touchdown,
+        PhaseArg::MidStance => PushPhase::MidStance,
+        PhaseArg::Liftoff => PushPhase::Liftoff,
+    }
+}
+
+/// Runs `perturb`.
+pub fn run(a: PerturbArgs, out: &mut dyn Write) -> Res<()> {
+    let base_args = ParamArgs {
+        params_file: a.params_file.clone(),
+        param: a.base.clone(),
+    };
+    let params = base_args.running_params()?;
+    if !(a.tol.is_finite() && a.tol > 0.0) {
+        return Err(format!("--tol must be a finite number > 0, got {}", a.tol).into());
+    }
+    if a.max_strides == 0 {
+        return Err("--max-strides must be at least 1".into());
+    }
+    let push = a.push_x.is_some() || a.push_y.is_some();
+    let kinds = [
+        a.step_down.is_some(),
+        a.step_up.is_some(),
+        push,
+        !a.param.is_empty(),
+        a.sweep_steps,
+    ];
+    match kinds.iter().filter(|k| **k).count() {
+        0 => {
+            return Err("choose a perturbation: --step-down CM, --step-up CM, --push-x/--push-y N·s, -p name:=value, or --sweep-steps".into());
+        }
+        1 => {}
+        _ => {
+            return Err("choose one perturbation at a time (--step-down, --step-up, --push-x/--push-y, -p or --sweep-steps)".into());
+        }
+    }
+    let mut e = Experiment {
+        params,
+        perturbation: Perturbation::GroundStep { height: 0.0 },
+        at_stride: a.at_stride,
+        max_strides: a.max_strides,
+        tol: a.tol,
+        controller: a.controller,
+    };
+    if a.sweep_steps {
+        return sweep(&a, e, out);
+    }
+    let description = if let Some(cm) = a.step_down {
+        e.perturbation = Perturbation::GroundStep {
+            height: -positive_cm("--step-down", cm)?,
+        };
+        format!(
+            "step down {cm} cm at the next touchdown after stride {}",
+            a.at_stride
+        )
+    } else if let Some(cm) = a.step_up {
+        e.perturbation = Perturbation::GroundStep {
+            height: positive_cm("--step-up", cm)?,
+        };
+        format!(
+            "step up {cm} cm at the next touchdown after stride {}",
+            a.at_stride
+        )
+    } else if push {
+        let (px, py) = (a.push_x.unwrap_or(0.0), a.push_y.unwrap_or(0.0));
+        if !(px.is_finite() && py.is_finite()) {
+            return Err(format!(
+                "--push-x and --push-y must be finite impulses in N·s, got {px}, {py}"
+            )
+            .into());
+        }
+        e.perturbation = Perturbation::Push {
+            impulse: Vec2::new(px, py),
+            phase: phase(a.phase),
+        };
+        format!(
+            "push ({px}, {py}) N·s at the {} of the stride after stride {}",
+            match a.phase {
+                PhaseArg::Apex => "apex",
+                PhaseArg::Touchdown => "touchdown",
+                PhaseArg::MidStance => "mid-stance",
+                PhaseArg::Liftoff => "liftoff",
+            },
+            a.at_stride
+        )
+    } else {
+        let mut all = a.base.clone();
+        all.extend(a.param.iter().cloned());
+        let stepped = ParamArgs {
+            params_file: a.params_file.clone(),
+            param: all,
+        }
+        .running_params()?;
+        e.perturbation = Perturbation::ParamStep { params: stepped };
+        let names: Vec<String> = a.param.iter().map(|(n, v)| format!("{n} := {v}")).collect();
+        format!(
+            "parameter step {} at the apex of stride {}",
+            names.join(", "),
+            a.at_stride
+        )
+    };
+    let r = perturb::run(&e)?;
+    if a.json {
+        let mut v = report_json(&r);
+        if let Value::Object(o) = &mut v {
+            o.insert("perturbation".into(), json!(description));
+            o.insert("controller".into(), json!(a.controller));
+            o.insert("tol".into(), json!(a.tol));
+            o.insert("at_stride".into(), json!(a.at_stride));
+        }
+        writeln!(out, "{}", serde_json::to_string_pretty(&v)?)?;
+    } else {
+        write_report(out, &description, &e, &r)?;
+    }
+    Ok(())
+}
+
+fn report_json(r: &Report) -> Value {
+    let (strides, failure) = match &r.outcome {
+        Outcome::Recovered { strides } => (json!(strides), Value::Null),
+        Outcome::NotRecovered { .. } => (Value::Null, Value::Null),
+        Outcome::Failed(f) => (Value::Null, failure_json(f)),
+    };
+    json!({
+        "outcome": match r.outcome {
+            Outcome::Recovered { .. } => "recovered",
+            Outcome::NotRecovered { .. } => "not_recovered",
+            Outcome::Failed(_) => "failed",
+        },
+        "strides_to_recover": strides,
+        "failure": failure,
+        "fixed_point": { "speed": r.start.0, "apex_height": r.start.1 },
+        "target": r.target.map(|(v, h)| json!({ "speed": v, "apex_height": h })),
+        "apexes": r.apexes,
+    })
+}
+
+fn failure_json(f: &Failure) -> Value {
+    json!({
+        "stride": f.stride,
+        "t": if f.t.is_finite() { json!(f.t) } else { Value::Null },
+        "kind": f.kind,
+        "message": f.message,
+    })
+}
+
+fn write_report(out: &mut dyn Write, what: &str, e: &Experiment, r: &Report) -> Res<()> {
+    let mode = if e.controller {
+        "with the speed controller"
+    } else {
+        "open loop"
+    };
+    writeln!(out, "Perturbation: {what} ({mode})")?;
+    writeln!(
+        out,
+        "  gait: ẋ* = {:.4} m/s, h* = {:.4} m (fixed point of the apex map, §V)",
+        r.start.0, r.start.1
+    )?;
+    if let Some((v, h)) = r.target
+        && (v != r.start.0 || h != r.start.1)
+    {
+        writeln!(out, "  target after it: ẋ* = {v:.4} m/s, h* = {h:.4} m")?;
+    }
+    writeln!(
+        out,
+        "  {:>6}  {:>9}  {:>9}  {:>9}  {:>8}",
+        "stride", "t [s]", "ẋ [m/s]", "h [m]", "|Δ|max"
+    )?;
+    let n = r.apexes.len();
+    for (i, a) in r.apexes.iter().enumerate() {
+        if n > 24 && i == 12 {
+            writeln!(out, "  {:>6}", "…")?;
+        }
+        if n > 24 && (12..n - 12).contains(&i) {
+            continue;
+        }
+        writeln!(
+            out,
+            "  {:>6}  {:>9.4}  {:>9.5}  {:>9.5}  {:>8.1e}",
+            a.stride, a.t, a.speed, a.apex_height, a.deviation
+        )?;
+    }
+    match &r.outcome {
+        Outcome::Recovered { strides } => writeln!(
+            out,
+            "RECOVERED: within {:e} of the fixed point from stride {strides} on (confirmed over {} strides).",
+            e.tol,
+            perturb::CONFIRM_STRIDES
+        )?,
+        Outcome::NotRecovered { strides, deviation } => writeln!(
+            out,
+            "NOT RECOVERED after {strides} strides (last |Δ|max = {deviation:.2e}); raise --max-strides or --tol."
+        )?,
+        Outcome::Failed(f) => writeln!(
+            out,
+            "FAILED in stride {} after the perturbation{}: {:?} — {}. Try a smaller perturbation{}.",
+            f.stride,
+            if f.t.is_finite() {
+                format!(" (t = {:.4} s)", f.t)
+            } else {
+                String::new()
+            },
+            f.kind,
+            f.message,
+            if e.controller { "" } else { " or --controller" }
+        )?,
+    }
+    Ok(())
+}
+
+fn sweep(a: &PerturbArgs, e: Experiment, out: &mut dyn Write) -> Res<()> {
+    for (name, v) in [
+        ("--sweep-max", a.sweep_max),
+        ("--sweep-increment", a.sweep_increment),
+        ("--sweep-resolution", a.sweep_resolution),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(format!("{name} must be a finite length > 0 in cm, got {v}").into());
+        }
+    }
+    if a.sweep_increment > a.sweep_max {
+        return Err(format!(
+            "empty sweep: --sweep-increment {} cm is larger than --sweep-max {} cm",
+            a.sweep_increment, a.sweep_max
+        )
+        .into());
+    }
+    let s = StepSweep {
+        max: a.sweep_max / 100.0,
+        increment: a.sweep_increment / 100.0,
+        resolution: a.sweep_resolution / 100.0,
+    };
+    let bar = indicatif::ProgressBar::new(4 * perturb::sweep_runs(&s));
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} runs, ETA {eta}")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    let mut results: Vec<(bool, bool, StepLimit)> = Vec::with_capacity(4);
+    for controller in [false, true] {
+        for down in [true, false] {
+            bar.set_message(format!(
+                "step {} {}",
+                if down { "down" } else { "up" },
+                if controller {
+                    "controlled"
+                } else {
+                    "open loop"
+                }
+            ));
+            let mut ex = e;
+            ex.controller = controller;
+            let limit = perturb::largest_step(&ex, down, s, &mut || bar.inc(1))?;
+            results.push((controller, down, limit));
+        }
+    }
+    bar.finish_and_clear();
+    let cm = |m: f64| m * 100.0;
+    if a.json {
+        let mut obj = serde_json::Map::new();
+        for (controller, down, l) in &results {
+            let key = format!(
+                "{}_{}",
+                if *controller {
+                    "controller"
+                } else {
+                    "open_loop"
+                },
+                if *down { "step_down" } else { "step_up" }
+            );
+            obj.insert(
+                key,
+                json!({
+                    "largest_survived_cm": cm(l.largest_survived),
+                    "first_failure": l.first_failure.as_ref().map(|(h, f)| {
+                        let mut v = failure_json(f);
+                        if let Value::Object(o) = &mut v {
+                            o.insert("height_cm".into(), json!(cm(*h)));
+                        }
+                        v
+                    }),
+                }),
+            );
+        }
+        obj.insert(
+            "sweep".into(),
+            json!({
+                "max_cm": a.sweep_max,
+                "increment_cm": a.sweep_increment,
+                "resolution_cm": a.sweep_resolution,
+                "at_stride": a.at_stride,
+                "max_strides": a.max_strides,
+            }),
+        );
+        writeln!(
+            out,
+            "{}",
+            serde_json::to_string_pretty(&Value::Object(obj))?
+        )?;
+        return Ok(());
+    }
+    writeln!(
+        out,
+        "Largest ground step survived ({} strides after the step, 0 < step ≤ {} cm, resolution {} cm)",
+        a.max_strides, a.sweep_max, a.sweep_resolution
+    )?;
+    writeln!(
+        out,
+        "  {:<11} {:>12} {:>12}   first failure",
+        "", "step down", "step up"
+    )?;
+    for controller in [false, true] {
+        let get = |down: bool| {
+            results
+                .iter()
+                .find(|(c, d, _)| *c == controller && *d == down)
+                .map(|(_, _, l)| l)
+        };
+        let (Some(dn), Some(up)) = (get(true), get(false)) else {
+            continue;
+        };
+        let first = |l: &StepLimit, what: &str| match &l.first_failure {
+            Some((h, f)) => format!(
+                "{what} {:.2} cm: {:?} in stride {}",
+                cm(*h),
+                f.kind,
+                f.stride
+            ),
+            None => format!("{what}: none up to {} cm", a.sweep_max),
+        };
+        writeln!(
+            out,
+            "  {:<11} {:>9.2} cm {:>9.2} cm   {}; {}",
+            if controller {
+                "controller"
+            } else {
+                "open loop"
+            },
+            cm(dn.largest_survived),
+            cm(up.largest_survived),
+            first(dn, "down"),
+            first(up, "up")
+        )?;
+    }
+    Ok(())
+}

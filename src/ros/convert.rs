@@ -1,0 +1,236 @@
+//! Samples and events to messages: the one conversion that the node (`node::publish`) and the
+//! offline bag writer (`bag`) share, so a bag holds exactly what the node publishes.
+//! No middleware here: plain structs in, message structs out.
+
+use crate::ros::msg::builtin_interfaces::Time;
+use crate::ros::msg::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus, KeyValue};
+use crate::ros::msg::geometry_msgs::{
+    Point, Pose, PoseWithCovariance, Quaternion, Transform, TransformStamped, Twist,
+    TwistWithCovariance, Vector3, Wrench, WrenchStamped,
+};
+use crate::ros::msg::nav_msgs::Odometry;
+use crate::ros::msg::quartic_gait::{GaitEvent, GaitState};
+use crate::ros::msg::std_msgs::Header;
+use crate::ros::msg::tf2_msgs::TFMessage;
+use crate::rt::{EventRecord, TickRecord};
+use crate::sim::{EventKind, Phase};
+
+/// Child frame of `com_odom` and `/tf`.
+pub const COM_FRAME: &str = "com";
+
+fn point(x: f64, z: f64) -> Point {
+    Point { x, y: 0.0, z }
+}
+fn vector(x: f64, z: f64) -> Vector3 {
+    Vector3 { x, y: 0.0, z }
+}
+/// `v` if finite, else 0 (fields that are undefined before the first apex).
+pub fn finite_or_zero(v: f64) -> f64 {
+    if v.is_finite() { v } else { 0.0 }
+}
+
+/// The messages of one tick (`leg_force`, `com_odom`, `gait_state`), all stamped t_k; `None`
+/// if any number is not finite. The sagittal plane (x, y) of the model is the world's x–z.
+pub fn tick_messages(
+    r: &TickRecord,
+    stamp: Time,
+    frame: &str,
+) -> Option<(WrenchStamped, Odometry, GaitState)> {
+    let s = &r.sample;
+    let numbers = [
+        s.x[0],
+        s.x[1],
+        s.x[2],
+        s.x[3],
+        s.foot.x,
+        s.foot.y,
+        s.leg_length,
+        s.compression,
+        s.compression_rate,
+        s.force.x,
+        s.force.y,
+        s.stiffness,
+        s.damping,
+        s.rest_length,
+        s.amplitude,
+        s.energy_regulation,
+        r.commanded_speed,
+    ];
+    if numbers.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let header = Header {
+        stamp,
+        frame_id: frame.to_string(),
+    };
+    let wrench = WrenchStamped {
+        header: header.clone(),
+        wrench: Wrench {
+            force: vector(s.force.x, s.force.y),
+            torque: Vector3::default(),
+        },
+    };
+    let odom = Odometry {
+        header: header.clone(),
+        child_frame_id: COM_FRAME.into(),
+        pose: PoseWithCovariance {
+            pose: Pose {
+                position: point(s.x[0], s.x[2]),
+                orientation: Quaternion::default(),
+            },
+            covariance: [0.0; 36],
+        },
+        twist: TwistWithCovariance {
+            twist: Twist {
+                linear: vector(s.x[1], s.x[3]),
+                angular: Vector3::default(),
+            },
+            covariance: [0.0; 36],
+        },
+    };
+    let state = GaitState {
+        header,
+        phase: match s.phase {
+            Phase::Flight => GaitState::PHASE_FLIGHT,
+            Phase::Stance => GaitState::PHASE_STANCE,
+        },
+        stride_index: s.stride,
+        com_position: point(s.x[0], s.x[2]),
+        com_velocity: vector(s.x[1], s.x[3]),
+        foot_position: point(s.foot.x, s.foot.y),
+        leg_length: s.leg_length,
+        compression: s.compression,
+        compression_rate: s.compression_rate,
+        force: vector(s.force.x, s.force.y),
+        rest_length: s.rest_length,
+        stiffness: s.stiffness,
+        damping: s.damping,
+        amplitude: s.amplitude,
+        energy_regulation: s.energy_regulation,
+        commanded_speed: r.commanded_speed,
+        last_apex_speed: finite_or_zero(s.last_apex_speed),
+    };
+    Some((wrench, odom, state))
+}
+
+/// The `/tf` message of one tick: `frame` → [`COM_FRAME`] at the centre of mass.
+pub fn tf_message(r: &TickRecord, header: &Header) -> TFMessage {
+    TFMessage {
+        transforms: vec![TransformStamped {
+            header: header.clone(),
+            child_frame_id: COM_FRAME.into(),
+            transform: Transform {
+                translation: vector(r.sample.x[0], r.sample.x[2]),
+                rotation: Quaternion::default(),
+            },
+        }],
+    }
+}
+
+/// The message of one event (touchdown, liftoff, apex, fall), stamped with its exact time;
+/// non-finite numbers become 0; `None` for the monitor events that the node does not publish.
+pub fn event_message(e: &EventRecord, stamp: Time, frame: &str) -> Option<GaitEvent> {
+    let ev = &e.event;
+    let kind = match ev.kind {
+        EventKind::Touchdown => GaitEvent::TOUCHDOWN,
+        EventKind::Liftoff => GaitEvent::LIFTOFF,
+        EventKind::Apex => GaitEvent::APEX,
+        EventKind::Fall => GaitEvent::FALL,
+        _ => return None,
+    };
+    let f = finite_or_zero;
+    Some(GaitEvent {
+        header: Header {
+            stamp,
+            frame_id: frame.to_string(),
+        },
+        kind,
+        stride_index: ev.stride,
+        com_position: point(f(ev.x[0]), f(ev.x[2])),
+        com_velocity: vector(f(ev.x[1]), f(ev.x[3])),
+        foot_position: point(f(ev.foot.x), f(ev.foot.y)),
+        touchdown_angle: f(ev.touchdown_angle),
+    })
+}
+
+/// What one `/diagnostics` window reports (README "Topics and QoS" lists the keys).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LoopDiagnostics {
+    /// Target tick rate [Hz].
+    pub rate_hz_target: f64,
+    /// Achieved tick rate over the window [Hz].
+    pub rate_hz_achieved: f64,
+    /// Wake-up lateness p50 [µs].
+    pub jitter_p50_us: f64,
+    /// Wake-up lateness p99 [µs].
+    pub jitter_p99_us: f64,
+    /// Wake-up lateness max [µs].
+    pub jitter_max_us: f64,
+    /// Compute time p50 [µs].
+    pub compute_p50_us: f64,
+    /// Compute time p99 [µs].
+    pub compute_p99_us: f64,
+    /// Overruns so far.
+    pub overruns: u64,
+    /// Samples dropped so far.
+    pub dropped_samples: u64,
+    /// Events dropped so far.
+    pub dropped_events: u64,
+    /// Rejected commands so far.
+    pub rejected_commands: u64,
+    /// Faults so far.
+    pub faults: u64,
+    /// Commanded speed [m/s].
+    pub commanded_speed: f64,
+    /// Speed at the last apex [m/s].
+    pub actual_speed: f64,
+    /// Failed publish calls so far.
+    pub publish_errors: u64,
+}
+
+/// The `/diagnostics` message: one status `"<hardware_id>: loop"`, WARN if the achieved rate
+/// is more than 1 % off target or anything was dropped.
+pub fn diagnostics_message(stamp: Time, hardware_id: &str, d: &LoopDiagnostics) -> DiagnosticArray {
+    let ok_rate = (d.rate_hz_achieved - d.rate_hz_target).abs() <= 0.01 * d.rate_hz_target;
+    let (level, message) = if !ok_rate {
+        (DiagnosticStatus::WARN, "tick rate off target")
+    } else if d.dropped_samples + d.dropped_events > 0 {
+        (DiagnosticStatus::WARN, "samples or events dropped")
+    } else {
+        (DiagnosticStatus::OK, "running")
+    };
+    let kv = |k: &str, v: String| KeyValue {
+        key: k.into(),
+        value: v,
+    };
+    let status = DiagnosticStatus {
+        level,
+        name: format!("{hardware_id}: loop"),
+        message: message.into(),
+        hardware_id: hardware_id.to_string(),
+        values: vec![
+            kv("rate_hz_target", format!("{}", d.rate_hz_target)),
+            kv("rate_hz_achieved", format!("{:.3}", d.rate_hz_achieved)),
+            kv("jitter_p50_us", format!("{:.1}", d.jitter_p50_us)),
+            kv("jitter_p99_us", format!("{:.1}", d.jitter_p99_us)),
+            kv("jitter_max_us", format!("{:.1}", d.jitter_max_us)),
+            kv("compute_p50_us", format!("{:.1}", d.compute_p50_us)),
+            kv("compute_p99_us", format!("{:.1}", d.compute_p99_us)),
+            kv("overruns", d.overruns.to_string()),
+            kv("dropped_samples", d.dropped_samples.to_string()),
+            kv("dropped_events", d.dropped_events.to_string()),
+            kv("rejected_commands", d.rejected_commands.to_string()),
+            kv("faults", d.faults.to_string()),
+            kv("commanded_speed", format!("{:.4}", d.commanded_speed)),
+            kv("actual_speed", format!("{:.4}", d.actual_speed)),
+            kv("publish_errors", d.publish_errors.to_string()),
+        ],
+    };
+    DiagnosticArray {
+        header: Header {
+            stamp,
+            frame_id: String::new(),
+        },
+        status: vec![status],
+    }
+}
