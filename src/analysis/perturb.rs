@@ -128,8 +128,10 @@ pub struct Failure {
     pub t: f64,
     /// Kind.
     pub kind: FailureKind,
-    /// What happened.
+    /// What happened, for people.
     pub message: String,
+    /// The simulator's own report.
+    pub detail: String,
 }
 
 /// The result of an experiment.
@@ -181,11 +183,19 @@ fn failure(stride: usize, e: &SimError) -> Failure {
         SimError::BackwardRunning { t, .. } => (FailureKind::BackwardRunning, *t),
         _ => (FailureKind::Model, f64::NAN),
     };
+    let message = match kind {
+        FailureKind::Fall => "fall: the centre of mass reached the floor".to_owned(),
+        FailureKind::NoTouchdown => "no touchdown: the foot point is already below the floor when the descent begins (the step is higher than the foot's clearance, or the body left the stance too low)".to_owned(),
+        FailureKind::NoLiftoff => "no liftoff: the stance never ended (no flight phase)".to_owned(),
+        FailureKind::BackwardRunning => "backward running: the forward speed at the apex is no longer positive".to_owned(),
+        FailureKind::NoLimitCycle | FailureKind::Model => "the model failed".to_owned(),
+    };
     Failure {
         stride,
         t,
         kind,
-        message: e.to_string(),
+        message,
+        detail: e.to_string(),
     }
 }
 
@@ -275,9 +285,10 @@ pub fn run(e: &Experiment) -> Result<Report, PerturbError> {
                                 t: sim.t(),
                                 kind: FailureKind::NoLimitCycle,
                                 message: format!(
-                                    "the speed controller has no gait at {:.4} m/s with the new parameters: {err}",
+                                    "the speed controller has no gait at {:.4} m/s with the new parameters",
                                     start.0
                                 ),
+                                detail: err.to_string(),
                             },
                         );
                         return Ok(report);
@@ -342,6 +353,7 @@ pub fn run(e: &Experiment) -> Result<Report, PerturbError> {
                 t: sim.t(),
                 kind: FailureKind::NoLimitCycle,
                 message: "the new parameters have no limit cycle near the old one (check them with `quartic_gait limit-cycle`)".into(),
+                detail: String::new(),
             },
         );
         return Ok(report);
@@ -372,8 +384,14 @@ fn push(sim: &mut RunningSim, impulse: Vec2, phase: PushPhase) -> Result<(), Sim
             let t = loop {
                 match probe.next_event(f64::INFINITY)? {
                     Some(ev) if ev.kind == EventKind::MaxCompression => break ev.t,
-                    Some(ev) if ev.kind == EventKind::Liftoff || ev.kind == EventKind::Fall => {
+                    Some(ev) if ev.kind == EventKind::Fall => {
                         return Err(SimError::Fallen { t: ev.t });
+                    }
+                    Some(ev) if ev.kind == EventKind::Liftoff => {
+                        return Err(crate::model::ModelError::InvalidState(
+                            "the stance ended without a maximum compression",
+                        )
+                        .into());
                     }
                     _ => {}
                 }

@@ -35,10 +35,10 @@ pub struct PerturbArgs {
     #[arg(long = "base", value_name = "NAME:=VALUE", value_parser = super::parse_param_override)]
     pub base: Vec<(String, ParameterValue)>,
     /// Ground step down [cm] at the next touchdown after stride K.
-    #[arg(long = "step-down", value_name = "CM")]
+    #[arg(long = "step-down", value_name = "CM", allow_hyphen_values = true)]
     pub step_down: Option<f64>,
     /// Ground step up [cm] at the next touchdown after stride K.
-    #[arg(long = "step-up", value_name = "CM")]
+    #[arg(long = "step-up", value_name = "CM", allow_hyphen_values = true)]
     pub step_up: Option<f64>,
     /// Horizontal push [N·s] (forward > 0) in the stride after stride K.
     #[arg(long = "push-x", value_name = "NS", allow_hyphen_values = true)]
@@ -65,13 +65,13 @@ pub struct PerturbArgs {
     #[arg(long = "sweep-resolution", value_name = "CM", default_value_t = 0.01)]
     pub sweep_resolution: f64,
     /// Unperturbed strides K before the perturbation.
-    #[arg(long = "at-stride", value_name = "K", default_value_t = 3)]
+    #[arg(long = "at-stride", value_name = "K", default_value_t = 3, value_parser = count, allow_hyphen_values = true)]
     pub at_stride: usize,
     /// Strides simulated after the perturbation.
-    #[arg(long = "max-strides", default_value_t = 300)]
+    #[arg(long = "max-strides", default_value_t = 300, value_parser = count, allow_hyphen_values = true)]
     pub max_strides: usize,
     /// Recovery tolerance on |ẋ − ẋ*| [m/s] and |h − h*| [m].
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
     pub tol: f64,
     /// Run the stride-to-stride speed controller (δ set at every apex, §V-B).
     #[arg(long)]
@@ -79,6 +79,12 @@ pub struct PerturbArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
+}
+
+fn count(s: &str) -> Result<usize, String> {
+    s.trim()
+        .parse::<usize>()
+        .map_err(|_| format!("expected a whole number of strides ≥ 0, got `{s}`"))
 }
 
 type Res<T> = Result<T, Box<dyn std::error::Error>>;
@@ -237,6 +243,7 @@ fn failure_json(f: &Failure) -> Value {
         "t": if f.t.is_finite() { json!(f.t) } else { Value::Null },
         "kind": f.kind,
         "message": f.message,
+        "detail": f.detail,
     })
 }
 
@@ -249,13 +256,13 @@ fn write_report(out: &mut dyn Write, what: &str, e: &Experiment, r: &Report) -> 
     writeln!(out, "Perturbation: {what} ({mode})")?;
     writeln!(
         out,
-        "  gait: ẋ* = {:.4} m/s, h* = {:.4} m (fixed point of the apex map, §V)",
+        "  gait: ẋ* = {:.5} m/s, h* = {:.5} m (fixed point of the apex map, §V)",
         r.start.0, r.start.1
     )?;
     if let Some((v, h)) = r.target
         && (v != r.start.0 || h != r.start.1)
     {
-        writeln!(out, "  target after it: ẋ* = {v:.4} m/s, h* = {h:.4} m")?;
+        writeln!(out, "  target after it: ẋ* = {v:.5} m/s, h* = {h:.5} m")?;
     }
     writeln!(
         out,
@@ -287,19 +294,27 @@ fn write_report(out: &mut dyn Write, what: &str, e: &Experiment, r: &Report) -> 
             out,
             "NOT RECOVERED after {strides} strides (last |Δ|max = {deviation:.2e}); raise --max-strides or --tol."
         )?,
-        Outcome::Failed(f) => writeln!(
-            out,
-            "FAILED in stride {} after the perturbation{}: {:?} — {}. Try a smaller perturbation{}.",
-            f.stride,
-            if f.t.is_finite() {
-                format!(" (t = {:.4} s)", f.t)
-            } else {
-                String::new()
-            },
-            f.kind,
-            f.message,
-            if e.controller { "" } else { " or --controller" }
-        )?,
+        Outcome::Failed(f) => {
+            writeln!(
+                out,
+                "FAILED in stride {} after the perturbation{}: {}.",
+                f.stride,
+                if f.t.is_finite() {
+                    format!(" (t = {:.4} s)", f.t)
+                } else {
+                    String::new()
+                },
+                f.message,
+            )?;
+            if !f.detail.is_empty() {
+                writeln!(out, "  simulator: {}", f.detail)?;
+            }
+            writeln!(
+                out,
+                "  Try a smaller perturbation{}.",
+                if e.controller { "" } else { " or --controller" }
+            )?
+        }
     }
     Ok(())
 }
@@ -400,43 +415,48 @@ fn sweep(a: &PerturbArgs, e: Experiment, out: &mut dyn Write) -> Res<()> {
         "Largest ground step survived ({} strides after the step, 0 < step ≤ {} cm, resolution {} cm)",
         a.max_strides, a.sweep_max, a.sweep_resolution
     )?;
-    writeln!(
-        out,
-        "  {:<11} {:>12} {:>12}   first failure",
-        "", "step down", "step up"
-    )?;
+    writeln!(out, "  {:<11} {:>12} {:>12}", "", "step down", "step up")?;
+    let get = |controller: bool, down: bool| {
+        results
+            .iter()
+            .find(|(c, d, _)| *c == controller && *d == down)
+            .map(|(_, _, l)| l)
+    };
+    let mode = |controller: bool| {
+        if controller {
+            "controller"
+        } else {
+            "open loop"
+        }
+    };
     for controller in [false, true] {
-        let get = |down: bool| {
-            results
-                .iter()
-                .find(|(c, d, _)| *c == controller && *d == down)
-                .map(|(_, _, l)| l)
-        };
-        let (Some(dn), Some(up)) = (get(true), get(false)) else {
-            continue;
-        };
-        let first = |l: &StepLimit, what: &str| match &l.first_failure {
-            Some((h, f)) => format!(
-                "{what} {:.2} cm: {:?} in stride {}",
+        if let (Some(dn), Some(up)) = (get(controller, true), get(controller, false)) {
+            writeln!(
+                out,
+                "  {:<11} {:>9.2} cm {:>9.2} cm",
+                mode(controller),
+                cm(dn.largest_survived),
+                cm(up.largest_survived)
+            )?;
+        }
+    }
+    writeln!(out, "First failures:")?;
+    for (controller, down, l) in &results {
+        let what = format!(
+            "{}, step {}",
+            mode(*controller),
+            if *down { "down" } else { "up" }
+        );
+        match &l.first_failure {
+            Some((h, f)) => writeln!(
+                out,
+                "  {what} {:.2} cm: {} in stride {}",
                 cm(*h),
-                f.kind,
+                f.message.split(':').next().unwrap_or("failed"),
                 f.stride
-            ),
-            None => format!("{what}: none up to {} cm", a.sweep_max),
-        };
-        writeln!(
-            out,
-            "  {:<11} {:>9.2} cm {:>9.2} cm   {}; {}",
-            if controller {
-                "controller"
-            } else {
-                "open loop"
-            },
-            cm(dn.largest_survived),
-            cm(up.largest_survived),
-            first(dn, "down"),
-            first(up, "up")
-        )?;
+            )?,
+            None => writeln!(out, "  {what}: none up to {} cm", a.sweep_max)?,
+        }
     }
     Ok(())
 }
