@@ -23,9 +23,6 @@ use crate::rt::{EventRecord, RtStats, SimClockFeed, TickRecord};
 
 use super::{Control, Counters, Logger, lock};
 
-/// Child frame of `com_odom` and `/tf`.
-pub use crate::ros::convert::COM_FRAME;
-
 /// Where stamps start: t = 0 of the loop is this ROS time.
 pub(crate) enum StampOrigin {
     /// Steady clock: the system time at the loop's origin [ns].
