@@ -5,6 +5,7 @@ pub mod apex_map;
 pub mod floquet;
 pub mod hopper;
 pub mod oscillation;
+pub mod perturb;
 pub mod regulation;
 pub mod saltation;
 pub mod slip;

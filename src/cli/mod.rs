@@ -20,6 +20,8 @@ use std::path::PathBuf;
 
 mod hopper;
 pub use hopper::HopperArgs;
+pub mod bag;
+pub mod perturb;
 pub mod plot;
 pub mod slip;
 pub mod stability_map;
@@ -56,6 +58,8 @@ pub enum Command {
     Plot(plot::PlotArgs),
     /// Sweep two parameters: stability per cell, as a table, CSV and a heat map.
     StabilityMap(stability_map::StabilityMapArgs),
+    /// Perturbation experiments: ground steps, pushes, parameter steps; strides to recover.
+    Perturb(perturb::PerturbArgs),
 }
 
 /// Arguments of `speed-regulate`.
@@ -161,8 +165,14 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = 1e-3)]
     pub dt: f64,
     /// Output CSV file (`-` for standard output).
-    #[arg(long)]
-    pub csv: PathBuf,
+    #[arg(long, required_unless_present = "bag")]
+    pub csv: Option<PathBuf>,
+    /// Also (or instead) write a rosbag2 directory (MCAP) of what the node would publish.
+    #[arg(long, value_name = "DIR")]
+    pub bag: Option<PathBuf>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub bag_options: bag::BagArgs,
 }
 
 fn parse_state(s: &str) -> Result<[f64; 4], String> {
@@ -187,6 +197,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Box<dyn std::error::Erro
         Command::Hopper(a) => hopper::run(a, out),
         Command::Plot(a) => plot::run(a, out),
         Command::StabilityMap(a) => stability_map::run(a, out),
+        Command::Perturb(a) => perturb::run(a, out),
     }
 }
 
@@ -462,6 +473,13 @@ fn simulate(a: SimulateArgs, out: &mut dyn Write) -> Result<(), Box<dyn std::err
     if a.strides == 0 {
         return Err("--strides must be at least 1".into());
     }
+    if let Some(dir) = &a.bag {
+        let csv_on_stdout = a.csv.as_ref().is_some_and(|c| c.as_os_str() == "-");
+        bag::write_bag(p, a.strides, a.dt, dir, &a.bag_options, csv_on_stdout, out)?;
+    }
+    let Some(csv) = &a.csv else {
+        return Ok(());
+    };
     let lc = fixed_point(p, None)?;
     let mut sim = RunningSim::at_apex(
         p,
@@ -470,11 +488,11 @@ fn simulate(a: SimulateArgs, out: &mut dyn Write) -> Result<(), Box<dyn std::err
         lc.apex_height,
         Tolerance::DEFAULT,
     )?;
-    let mut w: Box<dyn Write> = if a.csv.as_os_str() == "-" {
+    let mut w: Box<dyn Write> = if csv.as_os_str() == "-" {
         Box::new(std::io::BufWriter::new(out))
     } else {
-        let f = std::fs::File::create(&a.csv)
-            .map_err(|e| format!("cannot create {}: {e}", a.csv.display()))?;
+        let f = std::fs::File::create(csv)
+            .map_err(|e| format!("cannot create {}: {e}", csv.display()))?;
         Box::new(std::io::BufWriter::new(f))
     };
     writeln!(
