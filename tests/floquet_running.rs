@@ -37,7 +37,7 @@ fn variational_jacobian_matches_finite_differences_at_and_off_the_fixed_point() 
     let lc = fixed_point(m, None).unwrap();
     check(m, lc.fixed_point[1], lc.apex_height, 1e-6);
     check(m, lc.fixed_point[1] * 0.97, lc.apex_height + 0.01, 1e-6);
-    for eps in [1.0, 10.0, 25.0] {
+    for eps in [1.0, 5.0, 10.0, 15.0, 20.0, 25.0] {
         let p = common::table1(eps);
         let lc = fixed_point(p, None).unwrap();
         check(p, lc.fixed_point[1], lc.apex_height, 1e-6);
