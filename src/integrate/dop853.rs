@@ -26,7 +26,7 @@
 // The coefficients are quoted with the 30 digits of their published definition.
 #![allow(clippy::excessive_precision)]
 
-use super::{DenseIntegrator, IntegrateError, Stats, Tolerance};
+use super::{DenseIntegrator, IntegrateError, Stats, Tolerance, hermite};
 use crate::math::Vector;
 use crate::model::VectorField;
 
@@ -226,8 +226,14 @@ pub struct DormandPrince853<const N: usize> {
     /// so that the dense output is exact at the step's end).
     t_next: f64,
     x_next: Vector<N>,
-    /// Dense-output coefficients of the last step (Hairer's `CONT`, 8 vectors).
+    /// Dense-output coefficients of the last step (Hairer's `CONT`, 8 vectors); `cont[0]` is the
+    /// step's start state, the rest are valid once `dense_ready`.
     cont: [Vector<N>; 8],
+    /// Stages k1, k6–k13 of the last accepted step and its step size, kept for the dense output.
+    stages: [Vector<N>; 9],
+    h_stage: f64,
+    /// Whether `cont` holds the last step's dense output.
+    dense_ready: bool,
     stats: Stats,
 }
 
@@ -247,6 +253,9 @@ impl<const N: usize> DormandPrince853<N> {
             t_next: 0.0,
             x_next: z,
             cont: [z; 8],
+            stages: [z; 9],
+            h_stage: 0.0,
+            dense_ready: true,
             stats: Stats::default(),
         }
     }
@@ -279,6 +288,7 @@ impl<const N: usize> DormandPrince853<N> {
         self.x_next = x0;
         self.cont = [Vector::zeros(); 8];
         self.cont[0] = x0;
+        self.dense_ready = true;
         if !(self.h > 0.0 && self.h.is_finite()) {
             self.h = self.initial_step(sys);
         }
@@ -448,104 +458,12 @@ impl<const N: usize> DormandPrince853<N> {
             let fac11 = eighth_root(e);
             if e <= 1.0 {
                 let k13 = sys.rhs(t1, &x1);
-                // The three extra stages of the continuous extension.
-                let k14 = sys.rhs(
-                    t + C14 * h,
-                    &(x + (k1 * A141
-                        + k7 * A147
-                        + k8 * A148
-                        + k9 * A149
-                        + k10 * A1410
-                        + k11 * A1411
-                        + k12 * A1412
-                        + k13 * A1413)
-                        * h),
-                );
-                let k15 = sys.rhs(
-                    t + C15 * h,
-                    &(x + (k1 * A151
-                        + k6 * A156
-                        + k7 * A157
-                        + k8 * A158
-                        + k11 * A1511
-                        + k12 * A1512
-                        + k13 * A1513
-                        + k14 * A1514)
-                        * h),
-                );
-                let k16 = sys.rhs(
-                    t + C16 * h,
-                    &(x + (k1 * A161
-                        + k6 * A166
-                        + k7 * A167
-                        + k8 * A168
-                        + k9 * A169
-                        + k13 * A1613
-                        + k14 * A1614
-                        + k15 * A1615)
-                        * h),
-                );
-                self.stats.evaluations += 4;
-                let dx = x1 - x;
-                let bspl = k1 * h - dx;
-                self.cont = [
-                    x,
-                    dx,
-                    bspl,
-                    dx - k13 * h - bspl,
-                    (k1 * D41
-                        + k6 * D46
-                        + k7 * D47
-                        + k8 * D48
-                        + k9 * D49
-                        + k10 * D410
-                        + k11 * D411
-                        + k12 * D412
-                        + k13 * D413
-                        + k14 * D414
-                        + k15 * D415
-                        + k16 * D416)
-                        * h,
-                    (k1 * D51
-                        + k6 * D56
-                        + k7 * D57
-                        + k8 * D58
-                        + k9 * D59
-                        + k10 * D510
-                        + k11 * D511
-                        + k12 * D512
-                        + k13 * D513
-                        + k14 * D514
-                        + k15 * D515
-                        + k16 * D516)
-                        * h,
-                    (k1 * D61
-                        + k6 * D66
-                        + k7 * D67
-                        + k8 * D68
-                        + k9 * D69
-                        + k10 * D610
-                        + k11 * D611
-                        + k12 * D612
-                        + k13 * D613
-                        + k14 * D614
-                        + k15 * D615
-                        + k16 * D616)
-                        * h,
-                    (k1 * D71
-                        + k6 * D76
-                        + k7 * D77
-                        + k8 * D78
-                        + k9 * D79
-                        + k10 * D710
-                        + k11 * D711
-                        + k12 * D712
-                        + k13 * D713
-                        + k14 * D714
-                        + k15 * D715
-                        + k16 * D716)
-                        * h,
-                ];
+                self.stats.evaluations += 1;
+                // The dense output is built from these on demand (`prepare_dense`).
+                self.stages = [k1, k6, k7, k8, k9, k10, k11, k12, k13];
+                self.h_stage = h;
+                self.dense_ready = false;
+                self.cont[0] = x;
                 self.t_prev = t;
                 self.h_dense = t1 - t;
                 self.t_next = t1;
@@ -572,8 +490,120 @@ impl<const N: usize> DormandPrince853<N> {
         Err(IntegrateError::StepSizeTooSmall { t: self.t, h })
     }
 
+    /// Builds the 7th-order dense output of the last accepted step (Hairer's `CONTD8`): three
+    /// more stages (14–16) and the coefficients `cont`. [`step`](Self::step) leaves this undone,
+    /// since most steps need no interpolation; call it before [`interpolate`](Self::interpolate).
+    pub fn prepare_dense<S: VectorField<N>>(&mut self, sys: &S) {
+        if self.dense_ready {
+            return;
+        }
+        self.dense_ready = true;
+        let [k1, k6, k7, k8, k9, k10, k11, k12, k13] = self.stages;
+        let (t, x, x1, h) = (self.t_prev, self.cont[0], self.x_next, self.h_stage);
+        // The three extra stages of the continuous extension.
+        let k14 = sys.rhs(
+            t + C14 * h,
+            &(x + (k1 * A141
+                + k7 * A147
+                + k8 * A148
+                + k9 * A149
+                + k10 * A1410
+                + k11 * A1411
+                + k12 * A1412
+                + k13 * A1413)
+                * h),
+        );
+        let k15 = sys.rhs(
+            t + C15 * h,
+            &(x + (k1 * A151
+                + k6 * A156
+                + k7 * A157
+                + k8 * A158
+                + k11 * A1511
+                + k12 * A1512
+                + k13 * A1513
+                + k14 * A1514)
+                * h),
+        );
+        let k16 = sys.rhs(
+            t + C16 * h,
+            &(x + (k1 * A161
+                + k6 * A166
+                + k7 * A167
+                + k8 * A168
+                + k9 * A169
+                + k13 * A1613
+                + k14 * A1614
+                + k15 * A1615)
+                * h),
+        );
+        self.stats.evaluations += 3;
+        let dx = x1 - x;
+        let bspl = k1 * h - dx;
+        self.cont = [
+            x,
+            dx,
+            bspl,
+            dx - k13 * h - bspl,
+            (k1 * D41
+                + k6 * D46
+                + k7 * D47
+                + k8 * D48
+                + k9 * D49
+                + k10 * D410
+                + k11 * D411
+                + k12 * D412
+                + k13 * D413
+                + k14 * D414
+                + k15 * D415
+                + k16 * D416)
+                * h,
+            (k1 * D51
+                + k6 * D56
+                + k7 * D57
+                + k8 * D58
+                + k9 * D59
+                + k10 * D510
+                + k11 * D511
+                + k12 * D512
+                + k13 * D513
+                + k14 * D514
+                + k15 * D515
+                + k16 * D516)
+                * h,
+            (k1 * D61
+                + k6 * D66
+                + k7 * D67
+                + k8 * D68
+                + k9 * D69
+                + k10 * D610
+                + k11 * D611
+                + k12 * D612
+                + k13 * D613
+                + k14 * D614
+                + k15 * D615
+                + k16 * D616)
+                * h,
+            (k1 * D71
+                + k6 * D76
+                + k7 * D77
+                + k8 * D78
+                + k9 * D79
+                + k10 * D710
+                + k11 * D711
+                + k12 * D712
+                + k13 * D713
+                + k14 * D714
+                + k15 * D715
+                + k16 * D716)
+                * h,
+        ];
+    }
+
     /// Dense output at `t` in the last accepted step `[t_prev, t_prev + h]` (7th order,
     /// continuous, exact at both ends), also after [`rewind_to`](Self::rewind_to).
+    ///
+    /// Needs [`prepare_dense`](Self::prepare_dense) after the step (checked in debug builds).
     pub fn interpolate(&self, t: f64) -> Vector<N> {
         let h = self.h_dense;
         if h == 0.0 || t == self.t_prev {
@@ -582,6 +612,10 @@ impl<const N: usize> DormandPrince853<N> {
         if t == self.t_next {
             return self.x_next;
         }
+        debug_assert!(
+            self.dense_ready,
+            "DOP853 dense output used before prepare_dense"
+        );
         let s = (t - self.t_prev) / h;
         let s1 = 1.0 - s;
         let c = &self.cont;
@@ -589,8 +623,27 @@ impl<const N: usize> DormandPrince853<N> {
         c[0] + (c[1] + (c[2] + (c[3] + conpar * s1) * s) * s1) * s
     }
 
+    /// The cubic Hermite interpolant of the last step through its end states and slopes (the
+    /// first stage and the FSAL evaluation): 3rd order, exact at both ends, no extra evaluation.
+    pub fn hermite(&self, t: f64) -> Vector<N> {
+        let h = self.h_dense;
+        if h == 0.0 || t == self.t_prev {
+            return self.cont[0];
+        }
+        if t == self.t_next {
+            return self.x_next;
+        }
+        hermite(
+            (t - self.t_prev) / h,
+            h,
+            (&self.cont[0], &self.stages[0]),
+            (&self.x_next, &self.stages[8]),
+        )
+    }
+
     /// Moves the current point back to `t` in the last step's interval (after an event), taking
-    /// the state from the dense output; the caller re-`init`s with the (reset) state.
+    /// the state from the dense output (prepared first); the caller re-`init`s with the (reset)
+    /// state.
     pub fn rewind_to(&mut self, t: f64) -> Vector<N> {
         let x = self.interpolate(t);
         self.t = t;
@@ -617,6 +670,12 @@ impl<const N: usize> DenseIntegrator<N> for DormandPrince853<N> {
     }
     fn interpolate(&self, t: f64) -> Vector<N> {
         DormandPrince853::interpolate(self, t)
+    }
+    fn prepare_dense<S: VectorField<N>>(&mut self, sys: &S) {
+        DormandPrince853::prepare_dense(self, sys)
+    }
+    fn hermite(&self, t: f64) -> Vector<N> {
+        DormandPrince853::hermite(self, t)
     }
     fn rewind_to(&mut self, t: f64) -> Vector<N> {
         DormandPrince853::rewind_to(self, t)
@@ -695,6 +754,7 @@ mod tests {
         let mut worst: f64 = 0.0;
         while ig.t() < 6.0 {
             ig.step(&Harmonic, 6.0).unwrap();
+            ig.prepare_dense(&Harmonic);
             for k in 0..=10 {
                 let t = ig.t_prev() + (ig.t() - ig.t_prev()) * k as f64 / 10.0;
                 let x = ig.interpolate(t);
@@ -712,10 +772,33 @@ mod tests {
     }
 
     #[test]
+    fn dense_output_is_built_on_demand_and_the_hermite_interpolant_is_third_order() {
+        let mut ig = DormandPrince853::<2>::new(Tolerance::DEFAULT);
+        ig.set_initial_step(0.2);
+        ig.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
+        ig.step(&Harmonic, f64::INFINITY).unwrap();
+        let (t0, t1) = ig.last_step();
+        // 12 evaluations per step (11 stages + FSAL), plus the first one at init.
+        assert_eq!(ig.stats().evaluations, 1 + 12 * ig.stats().accepted);
+        // Exact at the ends, error ≈ h⁴/384·max|x⁗| inside.
+        assert_eq!(ig.hermite(t0), Vector::<2>::new(1.0, 0.0));
+        assert_eq!(ig.hermite(t1), *ig.x());
+        let h = t1 - t0;
+        let tm = 0.5 * (t0 + t1);
+        let err = (ig.hermite(tm)[0] - tm.cos()).abs();
+        assert!(err < h.powi(4) / 384.0 * 1.01 && err > 1e-9, "{err}");
+        ig.prepare_dense(&Harmonic);
+        ig.prepare_dense(&Harmonic);
+        assert_eq!(ig.stats().evaluations, 1 + 12 * ig.stats().accepted + 3);
+        assert!((ig.interpolate(tm)[0] - tm.cos()).abs() < 1e-10);
+    }
+
+    #[test]
     fn dense_output_is_exact_at_the_step_start_and_survives_rewind() {
         let mut ig = DormandPrince853::<2>::new(Tolerance::DEFAULT);
         ig.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
         ig.step(&Harmonic, f64::INFINITY).unwrap();
+        ig.prepare_dense(&Harmonic);
         let x0 = Vector::<2>::new(1.0, 0.0);
         let (t0, t1) = ig.last_step();
         assert_eq!(ig.interpolate(t0), x0);

@@ -337,7 +337,12 @@ impl<const N: usize> DenseIntegrator<N> for DormandPrince54<N> {
     fn x(&self) -> &Vector<N> {
         &self.x
     }
+    fn prepare_dense<S: VectorField<N>>(&mut self, _sys: &S) {}
     fn interpolate(&self, t: f64) -> Vector<N> {
+        DormandPrince54::interpolate(self, t)
+    }
+    /// DOPRI5's dense output needs no extra evaluation: it serves as the cheap interpolant too.
+    fn hermite(&self, t: f64) -> Vector<N> {
         DormandPrince54::interpolate(self, t)
     }
     fn rewind_to(&mut self, t: f64) -> Vector<N> {

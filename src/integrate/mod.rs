@@ -4,10 +4,13 @@
 //!
 //! [`advance`] takes integrator steps towards a target time and stops at the first guard
 //! crossing in the guard's direction; it works with any [`DenseIntegrator`]. Each step is scanned
-//! on [`SCAN_POINTS`] sub-intervals of its dense output, so two crossings inside one step are not
-//! missed (unless closer together than a sub-interval); the crossing is then located by Brent's
-//! method on the interpolant to machine precision. The same driver serves the offline mode
-//! (target = ∞) and the real-time mode (target = t + dt, landing exactly on it).
+//! on [`SCAN_POINTS`] sub-intervals, so two crossings inside one step are not missed (unless
+//! closer together than a sub-interval); the crossing is then located by Brent's method on the
+//! dense output to machine precision. The scan runs first on the step's cubic Hermite
+//! interpolant, which costs no evaluation and is exact at the ends; only a step where a guard
+//! may fire gets its dense output built and scanned again (for DOP853 that saves 3 of its 15
+//! evaluations on most steps). The same driver serves the offline mode (target = ∞) and the
+//! real-time mode (target = t + dt, landing exactly on it).
 
 use crate::math::Vector;
 use crate::model::{Guard, VectorField};
@@ -34,14 +37,37 @@ pub trait DenseIntegrator<const N: usize> {
     fn t_prev(&self) -> f64;
     /// Current state.
     fn x(&self) -> &Vector<N>;
-    /// Dense output at `t` in the last accepted step.
+    /// Makes the dense output of the last accepted step available (methods may build it lazily,
+    /// at the cost of extra evaluations); needed before [`interpolate`](Self::interpolate) and
+    /// [`rewind_to`](Self::rewind_to).
+    fn prepare_dense<S: VectorField<N>>(&mut self, sys: &S);
+    /// Dense output at `t` in the last accepted step (after [`prepare_dense`](Self::prepare_dense)).
     fn interpolate(&self, t: f64) -> Vector<N>;
-    /// Moves the current point back to `t` in the last step, returning the state there.
+    /// A cheap interpolant of the last step, exact at both ends (e.g. cubic Hermite), for sign
+    /// scans that decide whether the dense output is needed at all.
+    fn hermite(&self, t: f64) -> Vector<N>;
+    /// Moves the current point back to `t` in the last step, returning the state there (after
+    /// [`prepare_dense`](Self::prepare_dense)).
     fn rewind_to(&mut self, t: f64) -> Vector<N>;
     /// The interval covered by the last accepted step's dense output.
     fn last_step(&self) -> (f64, f64);
     /// Work counters.
     fn stats(&self) -> Stats;
+}
+
+/// The cubic Hermite interpolant at θ ∈ [0, 1] of a step of size `h` from (x0, f0) to (x1, f1).
+#[inline]
+pub fn hermite<const N: usize>(
+    theta: f64,
+    h: f64,
+    (x0, f0): (&Vector<N>, &Vector<N>),
+    (x1, f1): (&Vector<N>, &Vector<N>),
+) -> Vector<N> {
+    let (t2, t3) = (theta * theta, theta * theta * theta);
+    let h01 = 3.0 * t2 - 2.0 * t3;
+    let h10 = (theta - 2.0 * t2 + t3) * h;
+    let h11 = (t3 - t2) * h;
+    x0 + (x1 - x0) * h01 + f0 * h10 + f1 * h11
 }
 
 /// Sub-intervals of each step on which guard signs are sampled.
@@ -142,7 +168,9 @@ const MAX_MONITOR_CROSSINGS: usize = 16;
 /// Like [`advance`], and also reports the crossings of `monitors` (guards that stop nothing,
 /// e.g. maximum compression) through `on_monitor`, in time order, without interrupting the
 /// integration: the trajectory is the same as without them. `Crossing::guard` indexes
-/// `monitors` there.
+/// `monitors` there. A monitor is looked for on a step when its value changes sign between the
+/// step's ends (or when a guard fires on that step), so two monitor crossings closer together
+/// than one step may go unreported.
 pub fn advance_monitored<const N: usize, I: DenseIntegrator<N>, S: VectorField<N>>(
     ig: &mut I,
     sys: &S,
@@ -155,12 +183,16 @@ pub fn advance_monitored<const N: usize, I: DenseIntegrator<N>, S: VectorField<N
     if ig.t() >= t_end {
         return Ok(Advance::Reached);
     }
-    // Guard values at the start of the current step: those at the end of the previous step
-    // (same time, same state), so each guard is evaluated once per sample point.
-    let mut start = [0.0; MAX_CACHED_GUARDS];
-    let cache = guards.len() <= MAX_CACHED_GUARDS;
+    // Guard and monitor values at the start of the current step: those at the end of the
+    // previous step (same time, same state), so each is evaluated once per sample point.
+    let cache = guards.len() <= MAX_CACHED_GUARDS && monitors.len() <= MAX_CACHED_GUARDS;
+    let mut g_start = [0.0; MAX_CACHED_GUARDS];
+    let mut m_start = [0.0; MAX_CACHED_GUARDS];
     if cache {
-        for (v, g) in start.iter_mut().zip(guards) {
+        for (v, g) in g_start.iter_mut().zip(guards) {
+            *v = g.value(ig.t(), ig.x());
+        }
+        for (v, g) in m_start.iter_mut().zip(monitors) {
             *v = g.value(ig.t(), ig.x());
         }
     }
@@ -174,22 +206,30 @@ pub fn advance_monitored<const N: usize, I: DenseIntegrator<N>, S: VectorField<N
         if guards.is_empty() && monitors.is_empty() {
             continue;
         }
-        let samples = StepSamples::of(ig, t0, &x0);
+        // A cheap pre-scan on the Hermite interpolant: a step on which nothing changes sign
+        // needs no dense output. Its ends are exact, so a single crossing is never missed.
+        if cache {
+            let quick = StepSamples::of(ig, t0, &x0, I::hermite);
+            let (gs, ms) = (&mut g_start[..guards.len()], &mut m_start[..monitors.len()]);
+            if !quick.may_fire(guards, monitors, gs, ms) {
+                continue;
+            }
+        }
+        ig.prepare_dense(sys);
+        let samples = StepSamples::of(ig, t0, &x0, I::interpolate);
         let stop = if guards.is_empty() {
             None
         } else {
-            let start = if cache {
-                Some(&mut start[..guards.len()])
-            } else {
-                None
-            };
+            let start = cache.then_some(&mut g_start[..guards.len()]);
             earliest_crossing(ig, guards, &samples, start)?
         };
         if !monitors.is_empty() {
+            let start = cache.then_some(&mut m_start[..monitors.len()]);
             report_monitors(
                 ig,
                 monitors,
                 &samples,
+                start,
                 stop.map_or(ig.t(), |c| c.t),
                 on_monitor,
             )?;
@@ -207,14 +247,19 @@ pub fn advance_monitored<const N: usize, I: DenseIntegrator<N>, S: VectorField<N
 }
 
 /// The guard-scan samples of one step: its two ends and `SCAN_POINTS − 1` interior points of
-/// the dense output, computed once and shared by all guards and monitors.
+/// an interpolant (the dense output, or the cheap Hermite one), shared by all guards and monitors.
 struct StepSamples<const N: usize> {
     ts: [f64; SCAN_POINTS + 1],
     xs: [Vector<N>; SCAN_POINTS + 1],
 }
 
 impl<const N: usize> StepSamples<N> {
-    fn of<I: DenseIntegrator<N>>(ig: &I, t0: f64, x0: &Vector<N>) -> Self {
+    fn of<I: DenseIntegrator<N>>(
+        ig: &I,
+        t0: f64,
+        x0: &Vector<N>,
+        interpolant: impl Fn(&I, f64) -> Vector<N>,
+    ) -> Self {
         let t1 = ig.t();
         let mut ts = [t1; SCAN_POINTS + 1];
         let mut xs = [*ig.x(); SCAN_POINTS + 1];
@@ -222,9 +267,48 @@ impl<const N: usize> StepSamples<N> {
         xs[0] = *x0;
         for k in 1..SCAN_POINTS {
             ts[k] = t0 + (t1 - t0) * k as f64 / SCAN_POINTS as f64;
-            xs[k] = ig.interpolate(ts[k]);
+            xs[k] = interpolant(ig, ts[k]);
         }
         Self { ts, xs }
+    }
+
+    /// Whether a guard fires between these samples, or a monitor between the step's ends, from
+    /// the start values in `g_start` / `m_start`. If none does, those are set to the values at
+    /// the step's end.
+    fn may_fire(
+        &self,
+        guards: &[&dyn Guard<N>],
+        monitors: &[&dyn Guard<N>],
+        g_start: &mut [f64],
+        m_start: &mut [f64],
+    ) -> bool {
+        let mut g_end = [0.0; MAX_CACHED_GUARDS];
+        let mut m_end = [0.0; MAX_CACHED_GUARDS];
+        // Guards on every sub-interval.
+        for (gi, g) in guards.iter().enumerate() {
+            let dir = g.direction();
+            let mut ga = g_start[gi];
+            for k in 1..=SCAN_POINTS {
+                let gb = g.value(self.ts[k], &self.xs[k]);
+                if dir.fires(ga, gb) {
+                    return true;
+                }
+                ga = gb;
+            }
+            g_end[gi] = ga;
+        }
+        // Monitors between the step's ends.
+        let (t1, x1) = (self.ts[SCAN_POINTS], &self.xs[SCAN_POINTS]);
+        for (gi, g) in monitors.iter().enumerate() {
+            let gb = g.value(t1, x1);
+            if g.direction().fires(m_start[gi], gb) {
+                return true;
+            }
+            m_end[gi] = gb;
+        }
+        g_start.copy_from_slice(&g_end[..g_start.len()]);
+        m_start.copy_from_slice(&m_end[..m_start.len()]);
+        false
     }
 }
 
@@ -252,11 +336,12 @@ fn locate<const N: usize, I: DenseIntegrator<N>>(
 }
 
 /// Finds every monitor crossing on (t0, t_stop] of the last step (one per sub-interval) and
-/// reports them in time order.
+/// reports them in time order. `start` as for [`earliest_crossing`].
 fn report_monitors<const N: usize, I: DenseIntegrator<N>>(
     ig: &I,
     monitors: &[&dyn Guard<N>],
     samples: &StepSamples<N>,
+    mut start: Option<&mut [f64]>,
     t_stop: f64,
     on_monitor: &mut dyn FnMut(Crossing<N>),
 ) -> Result<(), IntegrateError> {
@@ -264,12 +349,20 @@ fn report_monitors<const N: usize, I: DenseIntegrator<N>>(
     let mut found = [None::<Crossing<N>>; MAX_MONITOR_CROSSINGS];
     let mut n = 0;
     for (gi, g) in monitors.iter().enumerate() {
-        let mut ga = g.value(ts[0], &xs[0]);
+        let mut ga = match &start {
+            Some(v) => v[gi],
+            None => g.value(ts[0], &xs[0]),
+        };
         for k in 1..=SCAN_POINTS {
             if ts[k - 1] >= t_stop {
                 break;
             }
             let gb = g.value(ts[k], &xs[k]);
+            if k == SCAN_POINTS
+                && let Some(v) = start.as_deref_mut()
+            {
+                v[gi] = gb;
+            }
             if g.direction().fires(ga, gb) {
                 let c = locate(ig, *g, gi, (ts[k - 1], ts[k]), (ga, gb))?;
                 if c.t <= t_stop && n < MAX_MONITOR_CROSSINGS {

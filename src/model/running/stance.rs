@@ -179,7 +179,9 @@ pub struct LiftoffGuard<'a>(pub &'a Stance<'a>);
 
 impl Guard<4> for LiftoffGuard<'_> {
     fn value(&self, _t: f64, x: &Vector<4>) -> f64 {
-        LegKinematics::new(self.0.params, &self.0.foot, x).compression
+        // s = ℓ0 − ℓ, without the rest of the leg kinematics (this is the hot guard).
+        let (dx, dy) = (x[0] - self.0.foot.x, x[2] - self.0.foot.y);
+        self.0.params.leg_length - (dx * dx + dy * dy).sqrt()
     }
     fn direction(&self) -> Crossing {
         Crossing::PositiveToNonPositive
