@@ -6,9 +6,12 @@
 //! Python is `$QG_PYTHON`, else `.venv/bin/python`, else `python3`; without its packages the
 //! reader test prints SKIPPED and passes, unless `QG_REQUIRE_PEERS=1`.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Command;
+
+mod common;
+use common::manifest_dir;
+use common::peers::python_with;
 
 use quartic_gait::analysis::fixed_point;
 use quartic_gait::bag::gait::{GaitBagSpec, record};
@@ -18,49 +21,11 @@ use quartic_gait::model::running::RunningParams;
 use quartic_gait::sim::{EventKind, Phase, RunningSim};
 use serde_json::{Value, json};
 
-fn manifest_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("qg_bag_{}_{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).expect("scratch dir");
     d
-}
-
-fn python() -> PathBuf {
-    if let Some(p) = std::env::var_os("QG_PYTHON") {
-        return PathBuf::from(p);
-    }
-    let venv = manifest_dir().join(".venv/bin/python");
-    if venv.exists() {
-        venv
-    } else {
-        PathBuf::from("python3")
-    }
-}
-
-fn python_with(test: &str, modules: &str) -> Option<PathBuf> {
-    let py = python();
-    let ok = Command::new(&py)
-        .args(["-c", &format!("import {modules}")])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success());
-    if ok {
-        return Some(py);
-    }
-    let msg = format!(
-        "{test}: SKIPPED: {} cannot import {modules} (pip install -r tests/peers/requirements.txt, or set QG_PYTHON)",
-        py.display()
-    );
-    if std::env::var("QG_REQUIRE_PEERS").is_ok_and(|v| v == "1") {
-        panic!("{msg}, and QG_REQUIRE_PEERS=1");
-    }
-    let _ = writeln!(std::io::stderr(), "{msg}");
-    None
 }
 
 fn finite_or_zero(v: f64) -> f64 {

@@ -1,18 +1,7 @@
 //! `quartic_gait hopper`: the JSON keys and the paper's numbers, the table, and bad input.
 
-use std::process::Command;
-
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_quartic_gait"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::cli::run;
 
 #[test]
 fn hopper_json_has_the_paper_numbers() {

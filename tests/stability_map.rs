@@ -2,20 +2,9 @@
 //! α0 = 60° and k = 11 kN/m (within the grid spacing + 0.15 kN/m / 0.25°); the quartic maps
 //! find the marathon gait's fixed point; CSV, JSON and bad ranges.
 
+mod common;
+use common::cli::run;
 use quartic_gait::analysis::stability_map::{Axis, SlipSweep};
-use std::process::Command;
-
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_quartic_gait"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 /// The first and last values of the connected stable interval containing `inside` (as the
 /// stability issue measures it: isolated stable cells beyond the first unstable one, near the

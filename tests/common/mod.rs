@@ -1,7 +1,20 @@
 //! Shared helpers for the integration tests.
+//!
+//! Each test binary compiles all of this but uses only part of it, hence the module-wide
+//! `dead_code` allowance. `cli`: running the `quartic_gait` binary; `peers`: the Python peers.
 #![allow(dead_code)]
 
+pub mod cli;
+pub mod peers;
+
+use std::path::PathBuf;
+
 use quartic_gait::model::running::RunningParams;
+
+/// The package root (`CARGO_MANIFEST_DIR`).
+pub fn manifest_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
 
 /// Relative difference |a − b| / |b|.
 pub fn rel(a: f64, b: f64) -> f64 {
