@@ -34,6 +34,12 @@ DIAG_KEYS = [
 ]
 
 
+
+def same_ns(ns, t):
+    """Whether the integer stamp ns is t seconds rounded to the nanosecond. A tie (t·1e9 ending
+    in .5) may round either way: Rust rounds half away from zero, Python's round() to even."""
+    return abs(ns - t * 1e9) <= 0.5 + 1e-3
+
 class Checker:
     def __init__(self, ref):
         self.ref = ref
@@ -50,7 +56,7 @@ class Checker:
 
     def stamp(self, what, header_stamp, t):
         ns = header_stamp.sec * 1_000_000_000 + header_stamp.nanosec
-        if ns != round(t * 1e9):
+        if not same_ns(ns, t):
             self.fail(f'{what}: stamp {ns} ns != round({t!r} s)')
         return ns
 
@@ -70,7 +76,7 @@ class Checker:
             t = r[0]
             ns_c, clock = msgs['/clock'][i]
             self.stamp(f'{reader} /clock[{i}]', clock.clock, t)
-            if ns_c != round(t * 1e9):
+            if not same_ns(ns_c, t):
                 self.fail(f'{reader} /clock[{i}]: log time {ns_c}')
             _, w = msgs['/leg_force'][i]
             self.stamp(f'{reader} /leg_force[{i}]', w.header.stamp, t)
