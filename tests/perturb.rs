@@ -1,6 +1,6 @@
 //! `quartic_gait perturb`: recovery from a 1 cm step down at the marathon gait, the failure
 //! report of a step that is too large, a push that recovers, parameter steps, the step sweep,
-//! and bad input.
+//! the per-stride history the figures draw, and bad input.
 
 use quartic_gait::analysis::perturb::{
     self, Experiment, FailureKind, Outcome, Perturbation, PushPhase, StepSweep,
@@ -202,6 +202,55 @@ fn the_sweep_finds_the_largest_steps() {
     let (h, _) = l.first_failure.expect("a failure");
     e.perturbation = Perturbation::GroundStep { height: -h };
     assert!(!perturb::run(&e).expect("run").survived());
+}
+
+#[test]
+fn reports_keep_the_history_the_figures_draw() {
+    let mut e = Experiment {
+        params: RunningParams::marathon(),
+        perturbation: Perturbation::GroundStep { height: -0.01 },
+        at_stride: 3,
+        max_strides: 300,
+        tol: 1e-3,
+        controller: false,
+    };
+    let r = perturb::run(&e).expect("runs");
+    // K + 1 unperturbed apexes, oldest first, on the fixed point.
+    let before: Vec<usize> = r.lead_in.iter().map(|a| a.before).collect();
+    assert_eq!(before, [3, 2, 1, 0]);
+    for a in &r.lead_in {
+        assert!((a.speed - r.start.0).abs() < 1e-6 && (a.apex_height - r.start.1).abs() < 1e-6);
+        assert_eq!(a.amplitude, e.params.amplitude);
+    }
+    assert!(r.lead_in.windows(2).all(|w| w[1].t > w[0].t));
+    assert!(r.lead_in[3].t < r.apexes[0].t);
+    assert_eq!(r.commanded_speed, None);
+    e.controller = true;
+    let c = perturb::run(&e).expect("runs");
+    let v_c = c.commanded_speed.expect("the controller's command");
+    assert!(
+        (v_c - c.start.0).abs() < 1e-12,
+        "it holds the unperturbed speed"
+    );
+    // The sweep keeps every run: the grid up to the first failure, then the bisection.
+    let s = StepSweep {
+        max: 0.3,
+        increment: 0.05,
+        resolution: 0.01,
+    };
+    e.controller = false;
+    e.max_strides = 40;
+    let l = perturb::largest_step(&e, false, s, &mut || {}).expect("sweep");
+    let (h, _) = l.first_failure.clone().expect("a failure");
+    assert!(l.runs.len() > 2 && l.runs.len() as u64 <= perturb::sweep_runs(&s));
+    assert_eq!(l.runs[0].height, 0.05);
+    let failed = |r: &perturb::StepRun| matches!(r.outcome, Outcome::Failed(_));
+    assert!(l.runs.iter().any(|r| r.height == h && failed(r)));
+    assert!(
+        l.runs
+            .iter()
+            .any(|r| r.height == l.largest_survived && !failed(r))
+    );
 }
 
 #[test]

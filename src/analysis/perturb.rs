@@ -101,6 +101,21 @@ pub struct ApexRecord {
     pub amplitude: f64,
 }
 
+/// One apex before the perturbation (the unperturbed gait).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct LeadApex {
+    /// Strides before the perturbed stride starts (0 = the apex it starts from).
+    pub before: usize,
+    /// Apex time [s].
+    pub t: f64,
+    /// Forward speed ẋ [m/s].
+    pub speed: f64,
+    /// Apex height above the floor [m].
+    pub apex_height: f64,
+    /// δ the unperturbed gait sets at this apex [m].
+    pub amplitude: f64,
+}
+
 /// How a failed run failed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -162,6 +177,10 @@ pub struct Report {
     /// Fixed point recovery is measured against (after a parameter step, or under the
     /// controller, the one of that gait); relative to the floor in force.
     pub target: Option<(f64, f64)>,
+    /// The speed the controller commands [m/s] (`None`: open loop).
+    pub commanded_speed: Option<f64>,
+    /// The K + 1 unperturbed apexes, oldest first; the last one starts the perturbed stride.
+    pub lead_in: Vec<LeadApex>,
     /// Apexes after the perturbation.
     pub apexes: Vec<ApexRecord>,
     /// The outcome.
@@ -196,6 +215,18 @@ fn failure(stride: usize, e: &SimError) -> Failure {
         kind,
         message,
         detail: e.to_string(),
+    }
+}
+
+/// The apex the simulator is at, `before` strides before the perturbed stride.
+fn lead_apex(sim: &RunningSim, before: usize, amplitude: f64) -> LeadApex {
+    let a = sim.apex_state();
+    LeadApex {
+        before,
+        t: a.t,
+        speed: a.speed(),
+        apex_height: a.height(),
+        amplitude,
     }
 }
 
@@ -240,6 +271,8 @@ pub fn run(e: &Experiment) -> Result<Report, PerturbError> {
     let mut report = Report {
         start,
         target,
+        commanded_speed: ctl.as_ref().map(SpeedController::commanded),
+        lead_in: Vec::with_capacity(e.at_stride + 1),
         apexes: Vec::new(),
         outcome: Outcome::NotRecovered {
             strides: 0,
@@ -250,8 +283,12 @@ pub fn run(e: &Experiment) -> Result<Report, PerturbError> {
         report.outcome = Outcome::Failed(f);
     };
     // K unperturbed strides.
-    for _ in 0..e.at_stride {
-        if let Err(err) = control(&mut sim, &ctl).and_then(|_| sim.next_apex(&mut ()).map(|_| ())) {
+    for k in 0..e.at_stride {
+        let stride = control(&mut sim, &ctl).and_then(|d| {
+            report.lead_in.push(lead_apex(&sim, e.at_stride - k, d));
+            sim.next_apex(&mut ()).map(|_| ())
+        });
+        if let Err(err) = stride {
             fail(&mut report, failure(0, &err));
             return Ok(report);
         }
@@ -263,6 +300,7 @@ pub fn run(e: &Experiment) -> Result<Report, PerturbError> {
             return Ok(report);
         }
     };
+    report.lead_in.push(lead_apex(&sim, 0, delta));
     // The perturbation, at apex K or later in stride K + 1.
     let applied: Result<(), SimError> = match e.perturbation {
         Perturbation::GroundStep { height } => sim.set_floor(sim.floor() + height),
@@ -421,6 +459,17 @@ pub struct StepLimit {
     pub largest_survived: f64,
     /// The smallest failing step found [m] and its failure (`None`: none up to `max`).
     pub first_failure: Option<(f64, Failure)>,
+    /// Every run, in the order run (the grid, then the bisection).
+    pub runs: Vec<StepRun>,
+}
+
+/// One run of a step sweep.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct StepRun {
+    /// Step height [m], > 0 (down or up as the sweep).
+    pub height: f64,
+    /// What happened.
+    pub outcome: Outcome,
 }
 
 /// Options of [`largest_step`].
@@ -442,23 +491,28 @@ pub fn largest_step(
     tick: &mut dyn FnMut(),
 ) -> Result<StepLimit, PerturbError> {
     let sign = if down { -1.0 } else { 1.0 };
-    let mut try_step = |h: f64| -> Result<Report, PerturbError> {
+    let mut runs = Vec::new();
+    let mut try_step = |h: f64| -> Result<Outcome, PerturbError> {
         let mut e = *base;
         e.perturbation = Perturbation::GroundStep { height: sign * h };
         let r = run(&e);
         tick();
-        r
+        let outcome = r?.outcome;
+        runs.push(StepRun {
+            height: h,
+            outcome: outcome.clone(),
+        });
+        Ok(outcome)
     };
     let steps = (sweep.max / sweep.increment).floor() as usize;
     let mut survived = 0.0;
     for i in 1..=steps {
         let h = i as f64 * sweep.increment;
-        let r = try_step(h)?;
-        if let Outcome::Failed(f) = r.outcome {
+        if let Outcome::Failed(f) = try_step(h)? {
             let (mut lo, mut hi, mut fail) = (survived, h, f);
             while hi - lo > sweep.resolution {
                 let mid = 0.5 * (lo + hi);
-                match try_step(mid)?.outcome {
+                match try_step(mid)? {
                     Outcome::Failed(f) => {
                         hi = mid;
                         fail = f;
@@ -469,6 +523,7 @@ pub fn largest_step(
             return Ok(StepLimit {
                 largest_survived: lo,
                 first_failure: Some((hi, fail)),
+                runs,
             });
         }
         survived = h;
@@ -476,6 +531,7 @@ pub fn largest_step(
     Ok(StepLimit {
         largest_survived: survived,
         first_failure: None,
+        runs,
     })
 }
 
