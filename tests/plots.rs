@@ -1,5 +1,6 @@
-//! `quartic_gait plot KIND` and the stability-map figure: every kind renders to a valid PNG and
-//! SVG of the requested size with non-trivial content; unknown kinds and bad names are errors.
+//! `quartic_gait plot KIND`, the stability-map and the perturbation figures: every kind renders
+//! to a valid PNG and SVG of the requested size with non-trivial content; unknown kinds and bad
+//! names are errors.
 
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
@@ -237,5 +238,153 @@ fn stability_map_heat_maps_render() {
             }
         }
     }
+    std::fs::remove_dir_all(d).ok();
+}
+
+/// The SVG's text, with XML entities decoded (for looking up the title).
+fn svg_text(path: &Path) -> String {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .replace("&lt;", "<")
+        .replace("&gt;", ">")
+        .replace("&quot;", "\"")
+        .replace("&apos;", "'")
+        .replace("&amp;", "&")
+}
+
+#[test]
+fn perturb_figures_render() {
+    let d = tmp("perturb");
+    let sweep = [
+        "--sweep-steps",
+        "--sweep-max",
+        "30",
+        "--sweep-increment",
+        "6",
+        "--sweep-resolution",
+        "1",
+        "--max-strides",
+        "40",
+    ];
+    let cases: [(&str, Vec<&str>, &[&str]); 4] = [
+        (
+            "step_down",
+            vec!["--step-down", "1"],
+            &[
+                "Step down 1 cm at the marathon gait, ε = 5 m⁻², δ = 0.1219 m, open loop",
+                "recovery band",
+                "recovered from stride",
+            ],
+        ),
+        (
+            "step_down_controller",
+            vec!["--step-down", "1", "--controller"],
+            &["with the speed controller", "commanded speed"],
+        ),
+        (
+            "step_up_fails",
+            vec!["--step-up", "20"],
+            &["Step up 20 cm at the marathon gait", "failed in stride 1"],
+        ),
+        (
+            "sweep",
+            sweep.to_vec(),
+            &[
+                "Ground steps at the marathon gait, ε = 5 m⁻², δ = 0.1219 m",
+                "open loop: failed",
+                "controller: largest step survived",
+            ],
+        ),
+    ];
+    for (name, args, texts) in &cases {
+        for (ext, w, h) in [("png", 1200, 700), ("svg", 1000, 800)] {
+            let f = d.join(format!("{name}.{ext}"));
+            let (ws, hs) = (w.to_string(), h.to_string());
+            let mut a = vec!["perturb"];
+            a.extend(args.iter().copied());
+            a.extend([
+                "--figure",
+                f.to_str().unwrap(),
+                "--width",
+                &ws,
+                "--height",
+                &hs,
+            ]);
+            let (code, out, err) = run(&a);
+            assert_eq!(code, 0, "{a:?}: {err}");
+            assert!(
+                out.contains(&format!("wrote {}", f.display())) && out.contains("title:"),
+                "{out}"
+            );
+            if ext == "png" {
+                check_png(&f, w, h);
+            } else {
+                check_svg(&f, w, h);
+                let s = svg_text(&f);
+                for t in texts.iter() {
+                    assert!(s.contains(t), "{name}.svg lacks `{t}`");
+                }
+            }
+        }
+    }
+    // --json names the file and its title.
+    let f = d.join("push.svg");
+    let (code, out, err) = run(&[
+        "perturb",
+        "--push-x",
+        "10",
+        "--json",
+        "--figure",
+        f.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["outcome"], "recovered");
+    assert_eq!(v["figure"]["format"], "svg");
+    assert_eq!(v["figure"]["width"], 1600);
+    let title = v["figure"]["title"].as_str().unwrap();
+    assert!(title.starts_with("Push (10, 0) N·s at the apex"), "{title}");
+    check_svg(&f, 1600, 900);
+    assert!(svg_text(&f).contains(title));
+    std::fs::remove_dir_all(d).ok();
+}
+
+#[test]
+fn perturb_figure_bad_names_are_refused_before_the_run() {
+    let d = tmp("perturb_bad");
+    let bmp = d.join("x.bmp");
+    let (code, _, err) = run(&[
+        "perturb",
+        "--step-down",
+        "1",
+        "--figure",
+        bmp.to_str().unwrap(),
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains(".png or .svg"), "{err}");
+    assert!(!bmp.exists());
+    let missing = d.join("no_such_dir").join("x.png");
+    let (code, _, err) = run(&[
+        "perturb",
+        "--sweep-steps",
+        "--figure",
+        missing.to_str().unwrap(),
+    ]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("does not exist") && err.contains("no_such_dir"),
+        "{err}"
+    );
+    let (code, _, err) = run(&[
+        "perturb",
+        "--step-down",
+        "1",
+        "--figure",
+        d.join("x.png").to_str().unwrap(),
+        "--height",
+        "50",
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("200–8000"), "{err}");
     std::fs::remove_dir_all(d).ok();
 }

@@ -1,5 +1,5 @@
 //! `perturb`: ground steps, pushes and parameter steps on the limit cycle; strides to recover
-//! or the failure; `--sweep-steps` for the largest step down and up survived.
+//! or the failure; `--sweep-steps` for the largest step down and up survived; `--figure`.
 
 use super::ParamArgs;
 use crate::analysis::perturb::{
@@ -7,6 +7,8 @@ use crate::analysis::perturb::{
 };
 use crate::math::Vec2;
 use crate::params::ParameterValue;
+use crate::plot::perturb::{RecoveryFigure, SweepFigure, SweepMode};
+use crate::plot::{self, Figure, Format};
 use clap::{Args, ValueEnum};
 use serde_json::{Value, json};
 use std::io::Write;
@@ -76,6 +78,16 @@ pub struct PerturbArgs {
     /// Run the stride-to-stride speed controller (δ set at every apex, §V-B).
     #[arg(long)]
     pub controller: bool,
+    /// Write a figure, .png or .svg: apex ẋ and h vs stride, or (with --sweep-steps) strides
+    /// to recover vs step height.
+    #[arg(long, value_name = "FILE")]
+    pub figure: Option<PathBuf>,
+    /// Figure width [px].
+    #[arg(long, default_value_t = 1600)]
+    pub width: u32,
+    /// Figure height [px].
+    #[arg(long, default_value_t = 900)]
+    pub height: u32,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -119,6 +131,10 @@ pub fn run(a: PerturbArgs, out: &mut dyn Write) -> Res<()> {
     if a.max_strides == 0 {
         return Err("--max-strides must be at least 1".into());
     }
+    if let Some(f) = &a.figure {
+        plot::check_size(a.width, a.height)?;
+        plot::check_output(f)?;
+    }
     let push = a.push_x.is_some() || a.push_y.is_some();
     let kinds = [
         a.step_down.is_some(),
@@ -147,21 +163,22 @@ pub fn run(a: PerturbArgs, out: &mut dyn Write) -> Res<()> {
     if a.sweep_steps {
         return sweep(&a, e, out);
     }
-    let description = if let Some(cm) = a.step_down {
+    // What was done (for the figure), and when (for the report).
+    let (what, when) = if let Some(cm) = a.step_down {
         e.perturbation = Perturbation::GroundStep {
             height: -positive_cm("--step-down", cm)?,
         };
-        format!(
-            "step down {cm} cm at the next touchdown after stride {}",
-            a.at_stride
+        (
+            format!("step down {cm} cm"),
+            format!("at the next touchdown after stride {}", a.at_stride),
         )
     } else if let Some(cm) = a.step_up {
         e.perturbation = Perturbation::GroundStep {
             height: positive_cm("--step-up", cm)?,
         };
-        format!(
-            "step up {cm} cm at the next touchdown after stride {}",
-            a.at_stride
+        (
+            format!("step up {cm} cm"),
+            format!("at the next touchdown after stride {}", a.at_stride),
         )
     } else if push {
         let (px, py) = (a.push_x.unwrap_or(0.0), a.push_y.unwrap_or(0.0));
@@ -175,15 +192,15 @@ pub fn run(a: PerturbArgs, out: &mut dyn Write) -> Res<()> {
             impulse: Vec2::new(px, py),
             phase: phase(a.phase),
         };
-        format!(
-            "push ({px}, {py}) N·s at the {} of the stride after stride {}",
-            match a.phase {
-                PhaseArg::Apex => "apex",
-                PhaseArg::Touchdown => "touchdown",
-                PhaseArg::MidStance => "mid-stance",
-                PhaseArg::Liftoff => "liftoff",
-            },
-            a.at_stride
+        let at = match a.phase {
+            PhaseArg::Apex => "apex",
+            PhaseArg::Touchdown => "touchdown",
+            PhaseArg::MidStance => "mid-stance",
+            PhaseArg::Liftoff => "liftoff",
+        };
+        (
+            format!("push ({px}, {py}) N·s at the {at}"),
+            format!("of the stride after stride {}", a.at_stride),
         )
     } else {
         let mut all = a.base.clone();
@@ -195,13 +212,20 @@ pub fn run(a: PerturbArgs, out: &mut dyn Write) -> Res<()> {
         .running_params()?;
         e.perturbation = Perturbation::ParamStep { params: stepped };
         let names: Vec<String> = a.param.iter().map(|(n, v)| format!("{n} := {v}")).collect();
-        format!(
-            "parameter step {} at the apex of stride {}",
-            names.join(", "),
-            a.at_stride
+        (
+            format!("parameter step {}", names.join(", ")),
+            format!("at the apex of stride {}", a.at_stride),
         )
     };
+    let description = format!("{what} {when}");
     let r = perturb::run(&e)?;
+    let figure = match &a.figure {
+        Some(f) => {
+            let fig = RecoveryFigure::new(&r, &what, &params, a.tol);
+            Some(save_figure(&fig, &fig.title, f, &a)?)
+        }
+        None => None,
+    };
     if a.json {
         let mut v = report_json(&r);
         if let Value::Object(o) = &mut v {
@@ -209,10 +233,51 @@ pub fn run(a: PerturbArgs, out: &mut dyn Write) -> Res<()> {
             o.insert("controller".into(), json!(a.controller));
             o.insert("tol".into(), json!(a.tol));
             o.insert("at_stride".into(), json!(a.at_stride));
+            if let Some(fig) = figure {
+                o.insert("figure".into(), fig);
+            }
         }
         writeln!(out, "{}", serde_json::to_string_pretty(&v)?)?;
     } else {
         write_report(out, &description, &e, &r)?;
+        write_figure(out, figure.as_ref())?;
+    }
+    Ok(())
+}
+
+/// Renders `fig` to `path` with the size options of `a`; the JSON description of the file.
+fn save_figure(
+    fig: &impl Figure,
+    title: &str,
+    path: &std::path::Path,
+    a: &PerturbArgs,
+) -> Res<Value> {
+    plot::save(fig, path, a.width, a.height)?;
+    let format = match plot::check_output(path)? {
+        Format::Png => "png",
+        Format::Svg => "svg",
+    };
+    Ok(json!({
+        "file": path.display().to_string(),
+        "format": format,
+        "width": a.width,
+        "height": a.height,
+        "title": title,
+    }))
+}
+
+/// The "wrote …" line after the table.
+fn write_figure(out: &mut dyn Write, fig: Option<&Value>) -> Res<()> {
+    if let Some(v) = fig {
+        writeln!(
+            out,
+            "wrote {} ({}, {} × {} px)",
+            v["file"].as_str().unwrap_or(""),
+            v["format"].as_str().unwrap_or("").to_uppercase(),
+            v["width"],
+            v["height"]
+        )?;
+        writeln!(out, "  title: {}", v["title"].as_str().unwrap_or(""))?;
     }
     Ok(())
 }
@@ -366,6 +431,36 @@ fn sweep(a: &PerturbArgs, e: Experiment, out: &mut dyn Write) -> Res<()> {
         }
     }
     bar.finish_and_clear();
+    let figure = match &a.figure {
+        Some(f) => {
+            let modes = [false, true]
+                .into_iter()
+                .filter_map(|controller| {
+                    let get = |down: bool| {
+                        results
+                            .iter()
+                            .find(|(c, d, _)| *c == controller && *d == down)
+                            .map(|(_, _, l)| l.clone())
+                    };
+                    Some(SweepMode {
+                        controller,
+                        down: get(true)?,
+                        up: get(false)?,
+                    })
+                })
+                .collect();
+            let fig = SweepFigure::new(
+                &e.params,
+                a.at_stride,
+                a.max_strides,
+                a.tol,
+                s.resolution,
+                modes,
+            );
+            Some(save_figure(&fig, &fig.title, f, a)?)
+        }
+        None => None,
+    };
     let cm = |m: f64| m * 100.0;
     if a.json {
         let mut obj = serde_json::Map::new();
@@ -403,6 +498,9 @@ fn sweep(a: &PerturbArgs, e: Experiment, out: &mut dyn Write) -> Res<()> {
                 "max_strides": a.max_strides,
             }),
         );
+        if let Some(fig) = figure {
+            obj.insert("figure".into(), fig);
+        }
         writeln!(
             out,
             "{}",
@@ -458,5 +556,6 @@ fn sweep(a: &PerturbArgs, e: Experiment, out: &mut dyn Write) -> Res<()> {
             None => writeln!(out, "  {what}: none up to {} cm", a.sweep_max)?,
         }
     }
+    write_figure(out, figure.as_ref())?;
     Ok(())
 }

@@ -10,6 +10,7 @@ use std::path::Path;
 
 pub mod figures;
 pub mod heatmap;
+pub mod perturb;
 
 pub use figures::Kind;
 
@@ -25,6 +26,9 @@ pub enum PlotError {
     /// The output name has no `.png` or `.svg` extension.
     #[error("cannot tell the figure format of `{0}`: the file name must end in .png or .svg")]
     Format(String),
+    /// The output's directory does not exist.
+    #[error("cannot write the figure `{0}`: the directory `{1}` does not exist")]
+    Directory(String, String),
     /// Width or height out of range.
     #[error("figure size {0} × {1} px is out of range: width and height must be 200–8000 px")]
     Size(u32, u32),
@@ -67,6 +71,31 @@ impl Format {
     }
 }
 
+/// Checks an output name before any work is done: `.png` or `.svg`, in an existing directory.
+pub fn check_output(path: &Path) -> Result<Format, PlotError> {
+    let format = Format::of(path)?;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    if !dir.is_dir() {
+        return Err(PlotError::Directory(
+            path.display().to_string(),
+            dir.display().to_string(),
+        ));
+    }
+    Ok(format)
+}
+
+/// Checks a figure size: 200–8000 px each way.
+pub fn check_size(width: u32, height: u32) -> Result<(), PlotError> {
+    if (200..=8000).contains(&width) && (200..=8000).contains(&height) {
+        Ok(())
+    } else {
+        Err(PlotError::Size(width, height))
+    }
+}
+
 /// Something that can be drawn on any backend.
 pub trait Figure {
     /// Draws the whole figure on `root` (already cleared to white).
@@ -83,10 +112,8 @@ fn register_font() {
 
 /// Renders `fig` to `path` (PNG or SVG by extension) at `width × height` pixels.
 pub fn save(fig: &impl Figure, path: &Path, width: u32, height: u32) -> Result<(), PlotError> {
-    if !(200..=8000).contains(&width) || !(200..=8000).contains(&height) {
-        return Err(PlotError::Size(width, height));
-    }
-    let format = Format::of(path)?;
+    check_size(width, height)?;
+    let format = check_output(path)?;
     register_font();
     match format {
         Format::Png => {
@@ -208,7 +235,8 @@ pub enum Legend {
     LowerLeft,
 }
 
-fn data_range(points: impl Iterator<Item = f64>) -> (f64, f64) {
+/// The range of the finite `points` with a 5 % margin ((0, 1) if there are none).
+pub(crate) fn data_range(points: impl Iterator<Item = f64>) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in points.filter(|v| v.is_finite()) {
         lo = lo.min(v);
