@@ -26,7 +26,7 @@
 // The coefficients are quoted with the 30 digits of their published definition.
 #![allow(clippy::excessive_precision)]
 
-use super::{DenseIntegrator, IntegrateError, Stats, Tolerance, hermite};
+use super::{DenseIntegrator, IntegrateError, Stats, Tolerance, hermite, rms};
 use crate::math::Vector;
 use crate::model::VectorField;
 
@@ -688,15 +688,6 @@ impl<const N: usize> DenseIntegrator<N> for DormandPrince853<N> {
     }
 }
 
-fn rms<const N: usize>(v: &Vector<N>, scale: &Vector<N>) -> f64 {
-    let mut s = 0.0;
-    for i in 0..N {
-        let r = v[i] / scale[i];
-        s += r * r;
-    }
-    (s / N as f64).sqrt()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -707,20 +698,6 @@ mod tests {
         fn rhs(&self, _t: f64, x: &Vector<2>) -> Vector<2> {
             Vector::<2>::new(x[1], -x[0])
         }
-    }
-
-    #[test]
-    fn harmonic_oscillator_over_ten_periods() {
-        let mut ig = DormandPrince853::<2>::new(Tolerance::DEFAULT);
-        ig.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
-        let t_end = 20.0 * std::f64::consts::PI;
-        while ig.t() < t_end {
-            ig.step(&Harmonic, t_end).unwrap();
-        }
-        assert_eq!(ig.t(), t_end);
-        assert!((ig.x()[0] - 1.0).abs() < 1e-10, "{}", ig.x()[0] - 1.0);
-        assert!(ig.x()[1].abs() < 1e-10, "{}", ig.x()[1]);
-        assert_eq!(ig.stats().rejected, 0);
     }
 
     #[test]
@@ -742,33 +719,8 @@ mod tests {
             ig.stats(),
             ig5.stats()
         );
-    }
-
-    #[test]
-    fn dense_output_matches_the_exact_solution_inside_steps() {
-        let mut ig = DormandPrince853::<2>::new(Tolerance {
-            rtol: 1e-10,
-            atol: 1e-12,
-        });
-        ig.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
-        let mut worst: f64 = 0.0;
-        while ig.t() < 6.0 {
-            ig.step(&Harmonic, 6.0).unwrap();
-            ig.prepare_dense(&Harmonic);
-            for k in 0..=10 {
-                let t = ig.t_prev() + (ig.t() - ig.t_prev()) * k as f64 / 10.0;
-                let x = ig.interpolate(t);
-                worst = worst
-                    .max((x[0] - t.cos()).abs())
-                    .max((x[1] + t.sin()).abs());
-            }
-            // The interpolant is exact at both ends of the step.
-            assert_eq!(ig.interpolate(ig.t()), *ig.x());
-            let (t0, t1) = ig.last_step();
-            assert_eq!(t1, ig.t());
-            assert!(t0 < t1);
-        }
-        assert!(worst < 1e-9, "dense output error {worst}");
+        // On this smooth problem the controller never overshoots.
+        assert_eq!(ig.stats().rejected, 0);
     }
 
     #[test]
@@ -827,31 +779,6 @@ mod tests {
         let t = ig.t();
         ig.step(&Harmonic, f64::INFINITY).unwrap();
         assert!(ig.t() - t >= h_free, "{} < {h_free}", ig.t() - t);
-    }
-
-    #[test]
-    fn error_ratio_shows_eighth_order() {
-        // Fixed steps (h_max, loose tolerance): halving h divides the global error by about 2^8.
-        let run = |h: f64| {
-            let mut ig = DormandPrince853::<2>::new(Tolerance {
-                rtol: 1.0,
-                atol: 1.0,
-            });
-            ig.set_max_step(h);
-            ig.set_initial_step(h);
-            ig.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
-            while ig.t() < 8.0 {
-                ig.step(&Harmonic, 8.0).unwrap();
-            }
-            assert_eq!(ig.stats().accepted as f64, (8.0 / h).round());
-            (ig.x()[0] - 8.0f64.cos()).abs()
-        };
-        let ratio = run(0.4) / run(0.2);
-        assert!(
-            (ratio.log2() - 8.0).abs() < 0.5,
-            "observed order {}",
-            ratio.log2()
-        );
     }
 
     #[test]

@@ -10,7 +10,7 @@
 //! - E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I*, 2nd ed.,
 //!   §II.4 (step-size control, starting step) and §II.6 (dense output of DOPRI5).
 
-use super::{DenseIntegrator, IntegrateError};
+use super::{DenseIntegrator, IntegrateError, rms};
 use crate::math::Vector;
 use crate::model::VectorField;
 
@@ -353,83 +353,5 @@ impl<const N: usize> DenseIntegrator<N> for DormandPrince54<N> {
     }
     fn stats(&self) -> Stats {
         self.stats
-    }
-}
-
-fn rms<const N: usize>(v: &Vector<N>, scale: &Vector<N>) -> f64 {
-    let mut s = 0.0;
-    for i in 0..N {
-        let r = v[i] / scale[i];
-        s += r * r;
-    }
-    (s / N as f64).sqrt()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::math::Vector;
-
-    struct Harmonic;
-    impl VectorField<2> for Harmonic {
-        fn rhs(&self, _t: f64, x: &Vector<2>) -> Vector<2> {
-            Vector::<2>::new(x[1], -x[0])
-        }
-    }
-
-    #[test]
-    fn harmonic_oscillator_over_ten_periods() {
-        let mut ig = DormandPrince54::<2>::new(Tolerance::DEFAULT);
-        ig.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
-        let t_end = 20.0 * std::f64::consts::PI;
-        while ig.t() < t_end {
-            ig.step(&Harmonic, t_end).unwrap();
-        }
-        assert_eq!(ig.t(), t_end);
-        assert!((ig.x()[0] - 1.0).abs() < 1e-9, "{}", ig.x()[0]);
-        assert!(ig.x()[1].abs() < 1e-9);
-    }
-
-    #[test]
-    fn dense_output_matches_the_exact_solution_inside_steps() {
-        let mut ig = DormandPrince54::<2>::new(Tolerance {
-            rtol: 1e-10,
-            atol: 1e-12,
-        });
-        ig.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
-        let mut worst: f64 = 0.0;
-        while ig.t() < 6.0 {
-            ig.step(&Harmonic, 6.0).unwrap();
-            for k in 0..=10 {
-                let t = ig.t_prev() + (ig.t() - ig.t_prev()) * k as f64 / 10.0;
-                worst = worst.max((ig.interpolate(t)[0] - t.cos()).abs());
-            }
-            // The interpolant is exact at both ends of the step.
-            assert_eq!(ig.interpolate(ig.t()), *ig.x());
-        }
-        assert!(worst < 1e-9, "dense output error {worst}");
-    }
-
-    #[test]
-    fn error_ratio_shows_fifth_order() {
-        // Fixed steps (h_max, loose tolerance): halving h divides the global error by about 2^5.
-        let run = |h: f64| {
-            let mut ig = DormandPrince54::<2>::new(Tolerance {
-                rtol: 1.0,
-                atol: 1.0,
-            });
-            ig.set_max_step(h);
-            ig.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
-            while ig.t() < 2.0 {
-                ig.step(&Harmonic, 2.0).unwrap();
-            }
-            (ig.x()[0] - 2.0f64.cos()).abs()
-        };
-        let ratio = run(0.1) / run(0.05);
-        assert!(
-            (ratio.log2() - 5.0).abs() < 0.5,
-            "observed order {}",
-            ratio.log2()
-        );
     }
 }

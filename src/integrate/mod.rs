@@ -70,6 +70,16 @@ pub fn hermite<const N: usize>(
     x0 + (x1 - x0) * h01 + f0 * h10 + f1 * h11
 }
 
+/// The RMS norm of `v` scaled component-wise by `scale` (the step-size controllers' norm).
+fn rms<const N: usize>(v: &Vector<N>, scale: &Vector<N>) -> f64 {
+    let mut s = 0.0;
+    for i in 0..N {
+        let r = v[i] / scale[i];
+        s += r * r;
+    }
+    (s / N as f64).sqrt()
+}
+
 /// Sub-intervals of each step on which guard signs are sampled.
 pub const SCAN_POINTS: usize = 4;
 
@@ -438,12 +448,88 @@ mod tests {
         }
     }
 
-    /// The event-location tests, run for each integrator.
-    macro_rules! event_location_tests {
-        ($name:ident, $ty:ident) => {
+    /// The accuracy and event-location tests, run for each integrator: `$order` is the method's
+    /// order, `$ten_periods` its error bound after ten periods at rtol 1e-11, and fixed steps of
+    /// `$h` and `$h`/2 over `$t_end` show the order.
+    macro_rules! integrator_tests {
+        ($name:ident, $ty:ident, order: $order:expr, ten_periods: $ten_periods:expr,
+         h: $h:expr, t_end: $t_end:expr) => {
             mod $name {
                 use super::*;
                 type Ig = $ty<2>;
+
+                #[test]
+                fn harmonic_oscillator_over_ten_periods() {
+                    let mut ig = Ig::new(Tolerance {
+                        rtol: 1e-11,
+                        atol: 1e-12,
+                    });
+                    ig.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
+                    let t_end = 20.0 * std::f64::consts::PI;
+                    while ig.t() < t_end {
+                        ig.step(&Harmonic, t_end).unwrap();
+                    }
+                    assert_eq!(ig.t(), t_end);
+                    assert!(
+                        (ig.x()[0] - 1.0).abs() < $ten_periods,
+                        "{}",
+                        ig.x()[0] - 1.0
+                    );
+                    assert!(ig.x()[1].abs() < $ten_periods, "{}", ig.x()[1]);
+                }
+
+                #[test]
+                fn dense_output_matches_the_exact_solution_inside_steps() {
+                    let mut ig = Ig::new(Tolerance {
+                        rtol: 1e-10,
+                        atol: 1e-12,
+                    });
+                    ig.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
+                    let mut worst: f64 = 0.0;
+                    while ig.t() < 6.0 {
+                        ig.step(&Harmonic, 6.0).unwrap();
+                        ig.prepare_dense(&Harmonic);
+                        for k in 0..=10 {
+                            let t = ig.t_prev() + (ig.t() - ig.t_prev()) * k as f64 / 10.0;
+                            let x = ig.interpolate(t);
+                            worst = worst
+                                .max((x[0] - t.cos()).abs())
+                                .max((x[1] + t.sin()).abs());
+                        }
+                        // The interpolant is exact at both ends of the step.
+                        assert_eq!(ig.interpolate(ig.t()), *ig.x());
+                        let (t0, t1) = ig.last_step();
+                        assert_eq!(t1, ig.t());
+                        assert!(t0 < t1);
+                    }
+                    assert!(worst < 1e-9, "dense output error {worst}");
+                }
+
+                #[test]
+                fn error_ratio_shows_the_order() {
+                    // Fixed steps (h_max, loose tolerance): halving h divides the global error
+                    // by about 2^order.
+                    let run = |h: f64| {
+                        let mut ig = Ig::new(Tolerance {
+                            rtol: 1.0,
+                            atol: 1.0,
+                        });
+                        ig.set_max_step(h);
+                        ig.set_initial_step(h);
+                        ig.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
+                        while ig.t() < $t_end {
+                            ig.step(&Harmonic, $t_end).unwrap();
+                        }
+                        assert_eq!(ig.stats().accepted as f64, ($t_end / h).round());
+                        (ig.x()[0] - f64::cos($t_end)).abs()
+                    };
+                    let ratio = run($h) / run($h / 2.0);
+                    assert!(
+                        (ratio.log2() - $order).abs() < 0.5,
+                        "observed order {}",
+                        ratio.log2()
+                    );
+                }
 
                 #[test]
                 fn locates_a_crossing_to_machine_precision_on_the_dense_output() {
@@ -528,8 +614,8 @@ mod tests {
         };
     }
 
-    event_location_tests!(dopri5, DormandPrince54);
-    event_location_tests!(dop853, DormandPrince853);
+    integrator_tests!(dopri5, DormandPrince54, order: 5.0, ten_periods: 1e-9, h: 0.1, t_end: 2.0);
+    integrator_tests!(dop853, DormandPrince853, order: 8.0, ten_periods: 1e-10, h: 0.4, t_end: 8.0);
 
     #[test]
     fn shared_samples_find_crossings_of_several_guards_in_one_step() {
