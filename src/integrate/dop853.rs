@@ -234,6 +234,8 @@ pub struct DormandPrince853<const N: usize> {
     h_stage: f64,
     /// Whether `cont` holds the last step's dense output.
     dense_ready: bool,
+    /// Size of the first accepted, unclamped step since `init` (0 before it).
+    first_step: f64,
     stats: Stats,
 }
 
@@ -256,6 +258,7 @@ impl<const N: usize> DormandPrince853<N> {
             stages: [z; 9],
             h_stage: 0.0,
             dense_ready: true,
+            first_step: 0.0,
             stats: Stats::default(),
         }
     }
@@ -268,6 +271,12 @@ impl<const N: usize> DormandPrince853<N> {
     /// Sets the size of the first step (otherwise chosen by the starting-step heuristic).
     pub fn set_initial_step(&mut self, h: f64) {
         self.h = h;
+    }
+
+    /// The size of the first accepted step since [`init`](Self::init) that was not shortened to
+    /// land on a target: a good first step for a phase that starts like this one did.
+    pub fn first_step(&self) -> Option<f64> {
+        (self.first_step > 0.0).then_some(self.first_step)
     }
 
     /// Caps the step size (e.g. to compare with a fixed-step reference).
@@ -289,6 +298,7 @@ impl<const N: usize> DormandPrince853<N> {
         self.cont = [Vector::zeros(); 8];
         self.cont[0] = x0;
         self.dense_ready = true;
+        self.first_step = 0.0;
         if !(self.h > 0.0 && self.h.is_finite()) {
             self.h = self.initial_step(sys);
         }
@@ -472,6 +482,9 @@ impl<const N: usize> DormandPrince853<N> {
                 self.x = x1;
                 self.f = k13;
                 self.stats.accepted += 1;
+                if !clamped && self.first_step == 0.0 {
+                    self.first_step = t1 - t;
+                }
                 // Hairer's controller: 1/3 ≤ h_new/h ≤ 6, and no growth right after a rejection.
                 let mut h_new = h / (fac11 / SAFE).clamp(FACC2, FACC1);
                 if rejected {

@@ -314,6 +314,9 @@ pub struct RunningSim {
     last_apex_speed: f64,
     fallen_at: Option<f64>,
     ig: DormandPrince853<4>,
+    /// First step of the last stance, the first step of the next one (the step-size proposal
+    /// left at liftoff is tuned to the end of stance and is often rejected at touchdown).
+    stance_first_step: Option<f64>,
     queue: EventQueue,
 }
 
@@ -422,6 +425,7 @@ impl RunningSim {
             },
             last_apex_speed: f64::NAN,
             fallen_at: None,
+            stance_first_step: None,
             ig: DormandPrince853::new(tol),
             queue: EventQueue::default(),
         }
@@ -532,6 +536,9 @@ impl RunningSim {
             touchdown_angle: touchdown_angle(&self.params, x[1], x[3]),
         };
         let stance = Stance::new(&self.params, self.foot);
+        if let Some(h) = self.stance_first_step {
+            self.ig.set_initial_step(h);
+        }
         self.ig.init(&stance, t, x);
     }
 
@@ -696,6 +703,7 @@ impl RunningSim {
                 self.t = c.t;
                 self.x = c.x;
                 if c.guard == 0 {
+                    self.stance_first_step = self.ig.first_step();
                     self.stance.t_liftoff = c.t;
                     self.stance.liftoff_state = c.x;
                     let e = self.event(EventKind::Liftoff);
