@@ -348,13 +348,22 @@ pub fn eigenvalues_4x4(m: &Matrix<4>) -> Result<[Multiplier; 4], HopperError> {
     let schur = nalgebra::linalg::Schur::try_new(*m, f64::EPSILON, 10_000)
         .ok_or(HopperError::Eigenvalues)?;
     let ev = schur.complex_eigenvalues();
+    // A pair whose imaginary parts are at roundoff level is a real (e.g. the double zero of the
+    // monodromy, eq. 23, which the Schur form may split into ±1e-15·i).
+    let split = REAL_PAIR_TOLERANCE * m.norm().max(1.0);
     let mut out = [Multiplier { re: 0.0, im: 0.0 }; 4];
     for (o, e) in out.iter_mut().zip(ev.iter()) {
-        *o = Multiplier { re: e.re, im: e.im };
+        let im = if e.im.abs() <= split { 0.0 } else { e.im };
+        *o = Multiplier { re: e.re, im };
     }
     out.sort_by(|a, b| b.modulus().total_cmp(&a.modulus()));
     Ok(out)
 }
+
+/// Imaginary parts below this times ‖M‖ are roundoff: a double real eigenvalue is perturbed by
+/// up to about √ε·‖M‖ ≈ 1.5e-8·‖M‖, in general, and a complex pair that close to the real axis
+/// cannot be told from a real pair in floating point.
+const REAL_PAIR_TOLERANCE: f64 = 1e-8;
 
 /// Newton residual tolerance on ‖u_e − u₀‖ (m and m/s).
 pub const NEWTON_TOLERANCE: f64 = 1e-11;
@@ -463,6 +472,27 @@ pub fn contact_force_at_liftoff(orbit: &HopperOrbit) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn roundoff_pairs_are_real_and_true_pairs_stay_complex() -> Result<(), HopperError> {
+        // diag(1, 0.5) ⊕ a rotation scaled by 1e-16 (roundoff) and by 0.3 (a true pair).
+        let mut m = Matrix::<4>::zeros();
+        m[(0, 0)] = 1.0;
+        m[(1, 1)] = 0.5;
+        m[(2, 3)] = 1e-16;
+        m[(3, 2)] = -1e-16;
+        let ev = eigenvalues_4x4(&m)?;
+        assert!(ev.iter().all(|e| e.im == 0.0), "{ev:?}");
+        assert_eq!((ev[0].re, ev[1].re), (1.0, 0.5));
+        m[(2, 3)] = 0.3;
+        m[(3, 2)] = -0.3;
+        let ev = eigenvalues_4x4(&m)?;
+        assert!(
+            (ev[2].im.abs() - 0.3).abs() < 1e-15 && ev[2].im == -ev[3].im,
+            "{ev:?}"
+        );
+        Ok(())
+    }
 
     #[test]
     fn paper_orbit_is_found() -> Result<(), HopperError> {

@@ -80,8 +80,10 @@ fn rms<const N: usize>(v: &Vector<N>, scale: &Vector<N>) -> f64 {
     (s / N as f64).sqrt()
 }
 
-/// Sub-intervals of each step on which guard signs are sampled.
-pub const SCAN_POINTS: usize = 4;
+/// Sub-intervals of each step on which guard signs are sampled: its two halves. A pair of
+/// crossings inside one half of a step (under 3.5 ms apart for a ~7 ms stance step at the
+/// marathon gait) is not seen; a single crossing always is, since the step's ends are exact.
+pub const SCAN_POINTS: usize = 2;
 
 /// Integration failures, with where they happened.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -199,12 +201,8 @@ pub fn advance_monitored<const N: usize, I: DenseIntegrator<N>, S: VectorField<N
     let mut g_start = [0.0; MAX_CACHED_GUARDS];
     let mut m_start = [0.0; MAX_CACHED_GUARDS];
     if cache {
-        for (v, g) in g_start.iter_mut().zip(guards) {
-            *v = g.value(ig.t(), ig.x());
-        }
-        for (v, g) in m_start.iter_mut().zip(monitors) {
-            *v = g.value(ig.t(), ig.x());
-        }
+        evaluate_at(guards, &mut g_start, ig.t(), ig.x());
+        evaluate_at(monitors, &mut m_start, ig.t(), ig.x());
     }
     for _ in 0..max_steps {
         if ig.t() >= t_end {
@@ -224,6 +222,9 @@ pub fn advance_monitored<const N: usize, I: DenseIntegrator<N>, S: VectorField<N
             if !quick.may_fire(guards, monitors, gs, ms) {
                 continue;
             }
+            // The pre-scan has moved on to the step's end values: back to its start.
+            evaluate_at(guards, gs, t0, &x0);
+            evaluate_at(monitors, ms, t0, &x0);
         }
         ig.prepare_dense(sys);
         let samples = StepSamples::of(ig, t0, &x0, I::interpolate);
@@ -283,8 +284,8 @@ impl<const N: usize> StepSamples<N> {
     }
 
     /// Whether a guard fires between these samples, or a monitor between the step's ends, from
-    /// the start values in `g_start` / `m_start`. If none does, those are set to the values at
-    /// the step's end.
+    /// the start values in `g_start` / `m_start`, which are overwritten on the way with the
+    /// values at the step's end (so they are the next step's start values when nothing fires).
     fn may_fire(
         &self,
         guards: &[&dyn Guard<N>],
@@ -292,12 +293,10 @@ impl<const N: usize> StepSamples<N> {
         g_start: &mut [f64],
         m_start: &mut [f64],
     ) -> bool {
-        let mut g_end = [0.0; MAX_CACHED_GUARDS];
-        let mut m_end = [0.0; MAX_CACHED_GUARDS];
         // Guards on every sub-interval.
-        for (gi, g) in guards.iter().enumerate() {
+        for (g, start) in guards.iter().zip(g_start.iter_mut()) {
             let dir = g.direction();
-            let mut ga = g_start[gi];
+            let mut ga = *start;
             for k in 1..=SCAN_POINTS {
                 let gb = g.value(self.ts[k], &self.xs[k]);
                 if dir.fires(ga, gb) {
@@ -305,20 +304,30 @@ impl<const N: usize> StepSamples<N> {
                 }
                 ga = gb;
             }
-            g_end[gi] = ga;
+            *start = ga;
         }
         // Monitors between the step's ends.
         let (t1, x1) = (self.ts[SCAN_POINTS], &self.xs[SCAN_POINTS]);
-        for (gi, g) in monitors.iter().enumerate() {
+        for (g, start) in monitors.iter().zip(m_start.iter_mut()) {
             let gb = g.value(t1, x1);
-            if g.direction().fires(m_start[gi], gb) {
+            if g.direction().fires(*start, gb) {
                 return true;
             }
-            m_end[gi] = gb;
+            *start = gb;
         }
-        g_start.copy_from_slice(&g_end[..g_start.len()]);
-        m_start.copy_from_slice(&m_end[..m_start.len()]);
         false
+    }
+}
+
+/// Sets `values` to the values of `guards` at (t, x).
+fn evaluate_at<const N: usize>(
+    guards: &[&dyn Guard<N>],
+    values: &mut [f64],
+    t: f64,
+    x: &Vector<N>,
+) {
+    for (v, g) in values.iter_mut().zip(guards) {
+        *v = g.value(t, x);
     }
 }
 
