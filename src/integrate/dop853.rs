@@ -195,6 +195,10 @@ const SAFE: f64 = 0.9;
 const FACC1: f64 = 1.0 / 0.333;
 /// Upper bound 6 of h_new/h (Hairer's FAC2), as the bound 1/FAC2 of the divisor.
 const FACC2: f64 = 1.0 / 6.0;
+/// An accepted error below this fraction of the previous one counts as a drop of the estimate.
+const DROP: f64 = 0.7;
+/// Largest h_new/h right after such a drop.
+const DROP_GROWTH: f64 = 1.1;
 /// Smallest step relative to t before the integrator gives up (as for DOPRI5).
 const MIN_STEP_FACTOR: f64 = 1e3 * f64::EPSILON;
 /// Rejections of one step before giving up.
@@ -234,6 +238,8 @@ pub struct DormandPrince853<const N: usize> {
     h_stage: f64,
     /// Whether `cont` holds the last step's dense output.
     dense_ready: bool,
+    /// Error ratio of the last accepted step (0 after `init`).
+    err_old: f64,
     /// Size of the first accepted, unclamped step since `init` (0 before it).
     first_step: f64,
     stats: Stats,
@@ -258,6 +264,7 @@ impl<const N: usize> DormandPrince853<N> {
             stages: [z; 9],
             h_stage: 0.0,
             dense_ready: true,
+            err_old: 0.0,
             first_step: 0.0,
             stats: Stats::default(),
         }
@@ -299,6 +306,7 @@ impl<const N: usize> DormandPrince853<N> {
         self.cont[0] = x0;
         self.dense_ready = true;
         self.first_step = 0.0;
+        self.err_old = 0.0;
         if !(self.h > 0.0 && self.h.is_finite()) {
             self.h = self.initial_step(sys);
         }
@@ -486,7 +494,16 @@ impl<const N: usize> DormandPrince853<N> {
                     self.first_step = t1 - t;
                 }
                 // Hairer's controller: 1/3 ≤ h_new/h ≤ 6, and no growth right after a rejection.
-                let mut h_new = h / (fac11 / SAFE).clamp(FACC2, FACC1);
+                // DOP853's error estimate now and then drops far below its trend (a component of
+                // err₅ passing through zero); growing the step on such a drop mostly ends in a
+                // rejection, so after a drop below DROP·err_old the growth is capped at 1.1.
+                let facc2 = if e < DROP * self.err_old {
+                    1.0 / DROP_GROWTH
+                } else {
+                    FACC2
+                };
+                self.err_old = e;
+                let mut h_new = h / (fac11 / SAFE).clamp(facc2, FACC1);
                 if rejected {
                     h_new = h_new.min(h);
                 }
