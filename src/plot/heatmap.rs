@@ -1,6 +1,6 @@
 //! Heat maps of two-parameter sweeps, with a colour bar.
 
-use super::{FAMILY, Figure, PlotError};
+use super::{FAMILY, Figure, PlotError, chart_builder};
 use crate::analysis::stability_map::Axis;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -91,15 +91,8 @@ fn draw_heat<DB: DrawingBackend>(
     let (main, bar) = area.split_horizontally(w.saturating_sub((font * 7).max(w / 9)));
     let (x0, x1, dx) = extent(&p.x);
     let (y0, y1, dy) = extent(&p.y);
-    let mut chart = ChartBuilder::on(&main)
-        .caption(
-            format!("{} (grey: {})", p.caption, p.missing),
-            (FAMILY, font + 2),
-        )
-        .margin(font)
-        .x_label_area_size(font * 3)
-        .y_label_area_size(font * 4 + 10)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
+    let caption = format!("{} (grey: {})", p.caption, p.missing);
+    let mut chart = chart_builder(&main, caption, font).build_cartesian_2d(x0..x1, y0..y1)?;
     chart
         .configure_mesh()
         .disable_mesh()

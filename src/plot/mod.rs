@@ -280,6 +280,21 @@ pub fn title_size<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, text: &str)
     (h / 28).min(w * 95 / (56 * chars)).clamp(10, 40)
 }
 
+/// A chart on `area` in the figures' common layout: the caption and margin sized to `font`, and
+/// room for tick labels and axis titles below (3·font) and to the left (4·font + 10 px).
+pub(crate) fn chart_builder<'a, 'b, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: impl AsRef<str>,
+    font: u32,
+) -> ChartBuilder<'a, 'b, DB> {
+    let mut cb = ChartBuilder::on(area);
+    cb.caption(caption, (FAMILY, font + 2))
+        .margin(font)
+        .x_label_area_size(font * 3)
+        .y_label_area_size(font * 4 + 10);
+    cb
+}
+
 /// Draws one panel on `area`.
 pub fn draw_panel<DB: DrawingBackend>(
     p: &Panel,
@@ -293,12 +308,7 @@ pub fn draw_panel<DB: DrawingBackend>(
     let (y0, y1) = p
         .y_range
         .unwrap_or_else(|| data_range(p.series.iter().flat_map(|s| s.points.iter().map(|q| q.1))));
-    let mut chart = ChartBuilder::on(area)
-        .caption(&p.caption, (FAMILY, font + 2))
-        .margin(font)
-        .x_label_area_size(font * 3)
-        .y_label_area_size(font * 4 + 10)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
+    let mut chart = chart_builder(area, &p.caption, font).build_cartesian_2d(x0..x1, y0..y1)?;
     chart
         .configure_mesh()
         .x_desc(&p.x_label)

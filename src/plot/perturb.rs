@@ -1,7 +1,7 @@
 //! Figures of the perturbation experiments (`quartic_gait perturb --figure`): apex ẋ and h vs
 //! stride for one experiment, strides to recover vs step height for the step sweep.
 
-use super::{FAMILY, Figure, PlotError, color, data_range, title_size};
+use super::{FAMILY, Figure, PlotError, chart_builder, color, data_range, title_size};
 use crate::analysis::perturb::{CONFIRM_STRIDES, Outcome, Report, StepLimit};
 use crate::model::running::RunningParams;
 use plotters::coord::Shift;
@@ -231,10 +231,7 @@ impl RecoveryFigure {
         }
         ys.extend(t.commanded);
         let (y0, y1) = data_range(ys.into_iter());
-        let mut chart = ChartBuilder::on(area)
-            .caption(t.caption, (FAMILY, font + 2))
-            .margin(font)
-            .x_label_area_size(font * 3)
+        let mut chart = chart_builder(area, t.caption, font)
             .y_label_area_size(font * 5)
             .build_cartesian_2d(x0..x1, y0..y1)?;
         chart
@@ -507,18 +504,11 @@ impl Figure for SweepFigure {
                 .chain(limits)
                 .chain([0.0]),
         );
-        let mut chart = ChartBuilder::on(&root)
-            .caption(
-                format!(
-                    "grid, then bisection of the first failure to {} cm; failures at 0",
-                    cm(self.resolution)
-                ),
-                (FAMILY, font + 2),
-            )
-            .margin(font)
-            .x_label_area_size(font * 3)
-            .y_label_area_size(font * 4 + 10)
-            .build_cartesian_2d(x0..x1, y0..y1)?;
+        let caption = format!(
+            "grid, then bisection of the first failure to {} cm; failures at 0",
+            cm(self.resolution)
+        );
+        let mut chart = chart_builder(&root, caption, font).build_cartesian_2d(x0..x1, y0..y1)?;
         chart
             .configure_mesh()
             .x_desc("ground step height [cm] (< 0: step down, > 0: step up)")
