@@ -2,14 +2,14 @@
 //! 7th-order dense output.
 //!
 //! Twelve stages of order 8, first-same-as-last (the thirteenth evaluation, at the new point,
-//! is the next step's first stage), and three more stages per accepted step for the continuous
-//! extension of order 7. The local error is estimated by the embedded 5th- and 3rd-order
+//! is the next step's first stage), and three more stages for the continuous extension of
+//! order 7, built only for a step that needs it ([`DormandPrince853::prepare_dense`]). The local error is estimated by the embedded 5th- and 3rd-order
 //! solutions combined as err = err₅² / √(err₅² + 0.01·err₃²) (Hairer–Nørsett–Wanner I, §II.10),
 //! which behaves like an 8th-order estimate for the step-size controller. No allocation: all
 //! stages are fixed-size vectors on the stack.
 //!
-//! Per accepted step this costs 15 evaluations (11 stages, the FSAL point and the 3 dense-output
-//! stages) against DOPRI5's 6, but at tight tolerances it takes several times fewer steps, and
+//! Per accepted step this costs 12 evaluations (11 stages and the FSAL point; 15 with the dense
+//! output) against DOPRI5's 6, but at tight tolerances it takes several times fewer steps, and
 //! the event scan in [`advance`](super::advance) (guards and interpolation) scales with steps.
 //!
 //! # References
@@ -233,8 +233,9 @@ pub struct DormandPrince853<const N: usize> {
     /// Dense-output coefficients of the last step (Hairer's `CONT`, 8 vectors); `cont[0]` is the
     /// step's start state, the rest are valid once `dense_ready`.
     cont: [Vector<N>; 8],
-    /// Stages k1, k6–k13 of the last accepted step and its step size, kept for the dense output.
-    stages: [Vector<N>; 9],
+    /// Stages k1, k6–k12 of the last accepted step and its step size, kept for the dense output
+    /// (k13, the FSAL evaluation at its end, is `f`).
+    stages: [Vector<N>; 8],
     h_stage: f64,
     /// Whether `cont` holds the last step's dense output.
     dense_ready: bool,
@@ -261,7 +262,7 @@ impl<const N: usize> DormandPrince853<N> {
             t_next: 0.0,
             x_next: z,
             cont: [z; 8],
-            stages: [z; 9],
+            stages: [z; 8],
             h_stage: 0.0,
             dense_ready: true,
             err_old: 0.0,
@@ -478,7 +479,7 @@ impl<const N: usize> DormandPrince853<N> {
                 let k13 = sys.rhs(t1, &x1);
                 self.stats.evaluations += 1;
                 // The dense output is built from these on demand (`prepare_dense`).
-                self.stages = [k1, k6, k7, k8, k9, k10, k11, k12, k13];
+                self.stages = [k1, k6, k7, k8, k9, k10, k11, k12];
                 self.h_stage = h;
                 self.dense_ready = false;
                 self.cont[0] = x;
@@ -528,7 +529,8 @@ impl<const N: usize> DormandPrince853<N> {
             return;
         }
         self.dense_ready = true;
-        let [k1, k6, k7, k8, k9, k10, k11, k12, k13] = self.stages;
+        let [k1, k6, k7, k8, k9, k10, k11, k12] = self.stages;
+        let k13 = self.f;
         let (t, x, x1, h) = (self.t_prev, self.cont[0], self.x_next, self.h_stage);
         // The three extra stages of the continuous extension.
         let k14 = sys.rhs(
@@ -667,7 +669,7 @@ impl<const N: usize> DormandPrince853<N> {
             (t - self.t_prev) / h,
             h,
             (&self.cont[0], &self.stages[0]),
-            (&self.x_next, &self.stages[8]),
+            (&self.x_next, &self.f),
         )
     }
 
