@@ -10,3 +10,4 @@ pub type Matrix<const N: usize> = nalgebra::SMatrix<f64, N, N>;
 pub type Vec2 = nalgebra::Vector2<f64>;
 
 pub mod roots;
+pub mod series;
