@@ -147,7 +147,7 @@ pub fn flow_to_guard<const N: usize, const M: usize, F, G, I>(
 where
     F: Linearization<N>,
     G: Guard<N>,
-    I: for<'v> DenseIntegrator<M, Variational<'v, F, N, M>>,
+    I: DenseIntegrator<M>,
 {
     let var = Variational::<F, N, M>::new(field)?;
     ig.init(&var, t0, Variational::<F, N, M>::initial(x0));

@@ -26,7 +26,7 @@
 // The coefficients are quoted with the 30 digits of their published definition.
 #![allow(clippy::excessive_precision)]
 
-use super::{DenseIntegrator, DenseOutput, IntegrateError, Stats, Tolerance, hermite, rms};
+use super::{DenseIntegrator, IntegrateError, Stats, Tolerance, hermite, rms};
 use crate::math::Vector;
 use crate::model::VectorField;
 
@@ -684,17 +684,13 @@ impl<const N: usize> DormandPrince853<N> {
     }
 }
 
-impl<const N: usize, S: VectorField<N>> DenseIntegrator<N, S> for DormandPrince853<N> {
-    fn init(&mut self, sys: &S, t0: f64, x0: Vector<N>) {
+impl<const N: usize> DenseIntegrator<N> for DormandPrince853<N> {
+    fn init<S: VectorField<N>>(&mut self, sys: &S, t0: f64, x0: Vector<N>) {
         DormandPrince853::init(self, sys, t0, x0)
     }
-    fn step(&mut self, sys: &S, t_end: f64) -> Result<(), IntegrateError> {
+    fn step<S: VectorField<N>>(&mut self, sys: &S, t_end: f64) -> Result<(), IntegrateError> {
         DormandPrince853::step(self, sys, t_end)
     }
-    fn prepare_dense(&mut self, sys: &S) {DormandPrince853::prepare_dense(self, sys)}
-}
-
-impl<const N: usize> DenseOutput<N> for DormandPrince853<N> {
     fn t(&self) -> f64 {
         self.t
     }
@@ -706,6 +702,9 @@ impl<const N: usize> DenseOutput<N> for DormandPrince853<N> {
     }
     fn interpolate(&self, t: f64) -> Vector<N> {
         DormandPrince853::interpolate(self, t)
+    }
+    fn prepare_dense<S: VectorField<N>>(&mut self, sys: &S) {
+        DormandPrince853::prepare_dense(self, sys)
     }
     fn hermite(&self, t: f64) -> Vector<N> {
         DormandPrince853::hermite(self, t)

@@ -10,7 +10,7 @@
 //! - E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I*, 2nd ed.,
 //!   §II.4 (step-size control, starting step) and §II.6 (dense output of DOPRI5).
 
-use super::{DenseIntegrator, DenseOutput, IntegrateError, rms};
+use super::{DenseIntegrator, IntegrateError, rms};
 use crate::math::Vector;
 use crate::model::VectorField;
 
@@ -321,17 +321,13 @@ impl<const N: usize> DormandPrince54<N> {
     }
 }
 
-impl<const N: usize, S: VectorField<N>> DenseIntegrator<N, S> for DormandPrince54<N> {
-    fn init(&mut self, sys: &S, t0: f64, x0: Vector<N>) {
+impl<const N: usize> DenseIntegrator<N> for DormandPrince54<N> {
+    fn init<S: VectorField<N>>(&mut self, sys: &S, t0: f64, x0: Vector<N>) {
         DormandPrince54::init(self, sys, t0, x0)
     }
-    fn step(&mut self, sys: &S, t_end: f64) -> Result<(), IntegrateError> {
+    fn step<S: VectorField<N>>(&mut self, sys: &S, t_end: f64) -> Result<(), IntegrateError> {
         DormandPrince54::step(self, sys, t_end)
     }
-    fn prepare_dense(&mut self, _sys: &S) {}
-}
-
-impl<const N: usize> DenseOutput<N> for DormandPrince54<N> {
     fn t(&self) -> f64 {
         self.t
     }
@@ -341,6 +337,7 @@ impl<const N: usize> DenseOutput<N> for DormandPrince54<N> {
     fn x(&self) -> &Vector<N> {
         &self.x
     }
+    fn prepare_dense<S: VectorField<N>>(&mut self, _sys: &S) {}
     fn interpolate(&self, t: f64) -> Vector<N> {
         DormandPrince54::interpolate(self, t)
     }

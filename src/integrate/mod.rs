@@ -13,55 +13,46 @@
 //! real-time mode (target = t + dt, landing exactly on it).
 
 use crate::math::Vector;
-use crate::model::Guard;
+use crate::model::{Guard, VectorField};
 
 pub mod dop853;
 pub mod dopri5;
-pub mod taylor;
 
 pub use dop853::DormandPrince853;
 pub use dopri5::{DormandPrince54, Stats, Tolerance};
-pub use taylor::TaylorIntegrator;
 
-/// The last step of a one-step integrator and its dense output: what the guard scan reads.
+/// An adaptive one-step integrator with dense output on its last step: what [`advance`] needs.
 ///
-/// After a successful step the solution is at [`t`](Self::t) and
+/// After a successful [`step`](Self::step) the solution is at [`t`](Self::t) and
 /// [`interpolate`](Self::interpolate) covers `[t_prev, t]`, exactly at both ends; after
 /// [`rewind_to`](Self::rewind_to) the dense output of that step stays valid.
-pub trait DenseOutput<const N: usize> {
+pub trait DenseIntegrator<const N: usize> {
+    /// Starts (or restarts after a reset) at (t0, x0).
+    fn init<S: VectorField<N>>(&mut self, sys: &S, t0: f64, x0: Vector<N>);
+    /// Takes one accepted step, ending no later than `t_end` (exactly at `t_end` if reached).
+    fn step<S: VectorField<N>>(&mut self, sys: &S, t_end: f64) -> Result<(), IntegrateError>;
     /// Current time.
     fn t(&self) -> f64;
     /// Start of the last step.
     fn t_prev(&self) -> f64;
     /// Current state.
     fn x(&self) -> &Vector<N>;
-    /// Dense output at `t` in the last accepted step (after
-    /// [`DenseIntegrator::prepare_dense`]).
+    /// Makes the dense output of the last accepted step available (methods may build it lazily,
+    /// at the cost of extra evaluations); needed before [`interpolate`](Self::interpolate) and
+    /// [`rewind_to`](Self::rewind_to).
+    fn prepare_dense<S: VectorField<N>>(&mut self, sys: &S);
+    /// Dense output at `t` in the last accepted step (after [`prepare_dense`](Self::prepare_dense)).
     fn interpolate(&self, t: f64) -> Vector<N>;
     /// A cheap interpolant of the last step, exact at both ends (e.g. cubic Hermite), for sign
     /// scans that decide whether the dense output is needed at all.
     fn hermite(&self, t: f64) -> Vector<N>;
     /// Moves the current point back to `t` in the last step, returning the state there (after
-    /// [`DenseIntegrator::prepare_dense`]).
+    /// [`prepare_dense`](Self::prepare_dense)).
     fn rewind_to(&mut self, t: f64) -> Vector<N>;
     /// The interval covered by the last accepted step's dense output.
     fn last_step(&self) -> (f64, f64);
     /// Work counters.
     fn stats(&self) -> Stats;
-}
-
-/// An adaptive one-step integrator for systems `S` with dense output on its last step: what
-/// [`advance`] needs. The Runge–Kutta methods take any [`VectorField`];
-/// [`TaylorIntegrator`] takes a [`TaylorField`](crate::model::TaylorField).
-pub trait DenseIntegrator<const N: usize, S>: DenseOutput<N> {
-    /// Starts (or restarts after a reset) at (t0, x0).
-    fn init(&mut self, sys: &S, t0: f64, x0: Vector<N>);
-    /// Takes one accepted step, ending no later than `t_end` (exactly at `t_end` if reached).
-    fn step(&mut self, sys: &S, t_end: f64) -> Result<(), IntegrateError>;
-    /// Makes the dense output of the last accepted step available (methods may build it lazily,
-    /// at the cost of extra evaluations); needed before [`DenseOutput::interpolate`] and
-    /// [`DenseOutput::rewind_to`].
-    fn prepare_dense(&mut self, sys: &S);
 }
 
 /// The cubic Hermite interpolant at θ ∈ [0, 1] of a step of size `h` from (x0, f0) to (x1, f1).
@@ -173,7 +164,7 @@ const MAX_CACHED_GUARDS: usize = 8;
 /// Crossings are searched on (t_prev, t] of each step; the earliest over all guards wins.
 /// Pass `t_end = f64::INFINITY` for the offline mode. Works with any [`DenseIntegrator`]
 /// ([`DormandPrince54`], [`DormandPrince853`]).
-pub fn advance<const N: usize, S, I: DenseIntegrator<N, S>>(
+pub fn advance<const N: usize, I: DenseIntegrator<N>, S: VectorField<N>>(
     ig: &mut I,
     sys: &S,
     guards: &[&dyn Guard<N>],
@@ -192,7 +183,7 @@ const MAX_MONITOR_CROSSINGS: usize = 16;
 /// `monitors` there. A monitor is looked for on a step when its value changes sign between the
 /// step's ends (or when a guard fires on that step), so two monitor crossings closer together
 /// than one step may go unreported.
-pub fn advance_monitored<const N: usize, S, I: DenseIntegrator<N, S>>(
+pub fn advance_monitored<const N: usize, I: DenseIntegrator<N>, S: VectorField<N>>(
     ig: &mut I,
     sys: &S,
     guards: &[&dyn Guard<N>],
@@ -274,7 +265,7 @@ struct StepSamples<const N: usize> {
 }
 
 impl<const N: usize> StepSamples<N> {
-    fn of<I: DenseOutput<N>>(
+    fn of<I: DenseIntegrator<N>>(
         ig: &I,
         t0: f64,
         x0: &Vector<N>,
@@ -343,7 +334,7 @@ fn evaluate_at<const N: usize>(
 /// Locates a crossing of guard `g` (index `gi`) bracketed by [ta, tb] on the dense output, to
 /// machine precision; returns it at the post-crossing end of the final bracket (where the guard
 /// has fired for sure, so a scan restarted there never finds it again).
-fn locate<const N: usize, I: DenseOutput<N>>(
+fn locate<const N: usize, I: DenseIntegrator<N>>(
     ig: &I,
     g: &dyn Guard<N>,
     gi: usize,
@@ -365,7 +356,7 @@ fn locate<const N: usize, I: DenseOutput<N>>(
 
 /// Finds every monitor crossing on (t0, t_stop] of the last step (one per sub-interval) and
 /// reports them in time order. `start` as for [`earliest_crossing`].
-fn report_monitors<const N: usize, I: DenseOutput<N>>(
+fn report_monitors<const N: usize, I: DenseIntegrator<N>>(
     ig: &I,
     monitors: &[&dyn Guard<N>],
     samples: &StepSamples<N>,
@@ -416,7 +407,7 @@ fn report_monitors<const N: usize, I: DenseOutput<N>>(
 /// output) are computed once and shared by all guards. `start` holds the guards' values at
 /// (t0, x0) if known; when no crossing is found it is overwritten with their values at the
 /// step's end, the next step's start.
-fn earliest_crossing<const N: usize, I: DenseOutput<N>>(
+fn earliest_crossing<const N: usize, I: DenseIntegrator<N>>(
     ig: &I,
     guards: &[&dyn Guard<N>],
     samples: &StepSamples<N>,
@@ -457,7 +448,7 @@ fn earliest_crossing<const N: usize, I: DenseOutput<N>>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{Crossing as Dir, FnGuard, VectorField};
+    use crate::model::{Crossing as Dir, FnGuard};
 
     struct Harmonic;
     impl VectorField<2> for Harmonic {

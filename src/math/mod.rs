@@ -10,4 +10,3 @@ pub type Matrix<const N: usize> = nalgebra::SMatrix<f64, N, N>;
 pub type Vec2 = nalgebra::Vector2<f64>;
 
 pub mod roots;
-pub mod series;

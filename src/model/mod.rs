@@ -29,24 +29,6 @@ pub trait Linearization<const N: usize>: VectorField<N> {
     fn dfdx(&self, t: f64, x: &Vector<N>) -> crate::math::Matrix<N>;
 }
 
-/// Highest Taylor order a [`TaylorField`] jet has room for.
-pub const MAX_TAYLOR_ORDER: usize = 32;
-
-/// A vector field whose solution's Taylor coefficients follow from recurrences (automatic
-/// differentiation of f along the flow): what the Taylor-series integrator needs.
-///
-/// With c_k = x⁽ᵏ⁾(t)/k!, the ODE gives c_{k+1} = f_k/(k+1), f_k the k-th coefficient of f(x(t)),
-/// and f_k follows from c_0..c_k by the recurrences of each operation in f (products by Cauchy
-/// sums, quotients and square roots by their inverse recurrences).
-pub trait TaylorField<const N: usize>: VectorField<N> {
-    /// The intermediate series of the recurrences (fixed size, on the stack).
-    type Jet;
-    /// Starts the jet at (t, x) and sets `c[0] = x`.
-    fn jet(&self, t: f64, x: &Vector<N>, c: &mut [Vector<N>]) -> Self::Jet;
-    /// Sets `c[k]` from `c[0..k]`; called for k = 1, 2, … in order, k ≤ [`MAX_TAYLOR_ORDER`].
-    fn next_coefficient(&self, jet: &mut Self::Jet, c: &mut [Vector<N>], k: usize);
-}
-
 /// The direction in which a guard fires (Drake's `WitnessFunctionDirection`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Crossing {

@@ -1,16 +1,14 @@
 //! The hybrid simulator of the quartic running model: offline (event to event) and real-time
 //! (exactly `dt` per call, however many events fall inside) modes share one code path.
 //!
-//! Flight is solved in closed form ([`Ballistic`]); stance is integrated by a Taylor series on
-//! the stance recurrences ([`TaylorIntegrator`], the default: 8 steps of order 20 per marathon
-//! stride) or by Dormand–Prince 8(5,3) ([`DormandPrince853`], 26 steps), chosen by
-//! [`StanceSolver`], with the liftoff guard and the mid-stance and peak-force monitors located
-//! on the dense output. The two agree to the tolerance, and the cost of the guard scan is per step.
+//! Flight is solved in closed form ([`Ballistic`]); stance is integrated by Dormand–Prince 8(5,3)
+//! ([`DormandPrince853`]) with the liftoff guard and the mid-stance and peak-force monitors
+//! located on its dense output. At the default tolerance it takes about a quarter of the steps
+//! of Dormand–Prince 5(4) (27 against 110 accepted steps per marathon stride), and the cost of
+//! the guard scan is per step.
 //! Nothing here allocates after construction.
 
-use crate::integrate::{
-    self, Advance, DormandPrince853, IntegrateError, Stats, TaylorIntegrator, Tolerance,
-};
+use crate::integrate::{self, Advance, DormandPrince853, IntegrateError, Tolerance};
 use crate::math::{Vec2, Vector};
 use crate::model::ModelError;
 use crate::model::running::{
@@ -25,110 +23,6 @@ const MAX_STEPS_PER_CALL: usize = 100_000;
 const MAX_EVENTS_PER_ADVANCE: usize = 64;
 /// A stance longer than this many natural periods 2π/ω never lifts off (α ≥ A: no flight).
 const MAX_STANCE_PERIODS: f64 = 20.0;
-
-/// The integrator of the stance phase.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum StanceSolver {
-    /// Taylor series on the stance recurrences ([`TaylorIntegrator`]; the default, about 1.4×
-    /// faster than DOP853 at the default tolerance).
-    #[default]
-    Taylor,
-    /// Dormand–Prince 8(5,3) ([`DormandPrince853`]), the general-purpose method: a reference.
-    DormandPrince853,
-}
-
-/// The stance integrator in use, with the guard scan of [`integrate::advance_monitored`].
-#[derive(Clone, Debug)]
-enum StanceIntegrator {
-    Taylor(TaylorIntegrator<4>),
-    Dop853(DormandPrince853<4>),
-}
-
-impl StanceIntegrator {
-    fn new(solver: StanceSolver, tol: Tolerance) -> Self {
-        match solver {
-            StanceSolver::Taylor => Self::Taylor(TaylorIntegrator::new(tol)),
-            StanceSolver::DormandPrince853 => Self::Dop853(DormandPrince853::new(tol)),
-        }
-    }
-    fn solver(&self) -> StanceSolver {
-        match self {
-            Self::Taylor(_) => StanceSolver::Taylor,
-            Self::Dop853(_) => StanceSolver::DormandPrince853,
-        }
-    }
-    fn tolerance(&self) -> Tolerance {
-        match self {
-            Self::Taylor(ig) => ig.tolerance(),
-            Self::Dop853(ig) => ig.tolerance(),
-        }
-    }
-    /// Starts at (t, x); `first_step` is a hint for the step-size controller (DOP853 only).
-    fn init(&mut self, stance: &Stance<'_>, t: f64, x: Vector<4>, first_step: Option<f64>) {
-        match self {
-            Self::Taylor(ig) => ig.init(t, x),
-            Self::Dop853(ig) => {
-                if let Some(h) = first_step {
-                    ig.set_initial_step(h);
-                }
-                ig.init(stance, t, x);
-            }
-        }
-    }
-    fn t(&self) -> f64 {
-        match self {
-            Self::Taylor(ig) => ig.t(),
-            Self::Dop853(ig) => ig.t(),
-        }
-    }
-    fn x(&self) -> &Vector<4> {
-        match self {
-            Self::Taylor(ig) => ig.x(),
-            Self::Dop853(ig) => ig.x(),
-        }
-    }
-    fn first_step(&self) -> Option<f64> {
-        match self {
-            Self::Taylor(ig) => ig.first_step(),
-            Self::Dop853(ig) => ig.first_step(),
-        }
-    }
-    fn stats(&self) -> Stats {
-        match self {
-            Self::Taylor(ig) => ig.stats(),
-            Self::Dop853(ig) => ig.stats(),
-        }
-    }
-    fn advance(
-        &mut self,
-        stance: &Stance<'_>,
-        guards: &[&dyn crate::model::Guard<4>],
-        monitors: &[&dyn crate::model::Guard<4>],
-        on_monitor: &mut dyn FnMut(integrate::Crossing<4>),
-        t_end: f64,
-    ) -> Result<Advance<4>, IntegrateError> {
-        match self {
-            Self::Taylor(ig) => integrate::advance_monitored(
-                ig,
-                stance,
-                guards,
-                monitors,
-                on_monitor,
-                t_end,
-                MAX_STEPS_PER_CALL,
-            ),
-            Self::Dop853(ig) => integrate::advance_monitored(
-                ig,
-                stance,
-                guards,
-                monitors,
-                on_monitor,
-                t_end,
-                MAX_STEPS_PER_CALL,
-            ),
-        }
-    }
-}
 
 /// Phase of the gait.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -419,7 +313,7 @@ pub struct RunningSim {
     stance: StanceRecord,
     last_apex_speed: f64,
     fallen_at: Option<f64>,
-    ig: StanceIntegrator,
+    ig: DormandPrince853<4>,
     /// First step of the last stance, the first step of the next one (the step-size proposal
     /// left at liftoff is tuned to the end of stance and is often rejected at touchdown).
     stance_first_step: Option<f64>,
@@ -532,7 +426,7 @@ impl RunningSim {
             last_apex_speed: f64::NAN,
             fallen_at: None,
             stance_first_step: None,
-            ig: StanceIntegrator::new(StanceSolver::default(), tol),
+            ig: DormandPrince853::new(tol),
             queue: EventQueue::default(),
         }
     }
@@ -577,30 +471,6 @@ impl RunningSim {
     pub fn integrator_stats(&self) -> integrate::Stats {
         self.ig.stats()
     }
-    /// The stance integrator in use.
-    pub fn stance_solver(&self) -> StanceSolver {
-        self.ig.solver()
-    }
-
-    /// Switches the stance integrator (the work counters restart). In stance the new one
-    /// continues from the current state.
-    pub fn set_stance_solver(&mut self, solver: StanceSolver) {
-        if solver == self.ig.solver() {
-            return;
-        }
-        self.ig = StanceIntegrator::new(solver, self.ig.tolerance());
-        self.stance_first_step = None;
-        if self.phase == Phase::Stance {
-            let stance = Stance::new(&self.params, self.foot);
-            self.ig.init(&stance, self.t, self.x, None);
-        }
-    }
-
-    /// The same simulator with another stance integrator (see [`set_stance_solver`](Self::set_stance_solver)).
-    pub fn with_stance_solver(mut self, solver: StanceSolver) -> Self {
-        self.set_stance_solver(solver);
-        self
-    }
 
     /// New parameters that take effect at the next apex (so the leg force stays continuous).
     pub fn schedule_params(&mut self, params: RunningParams) -> Result<(), ModelError> {
@@ -642,7 +512,7 @@ impl RunningSim {
             Phase::Flight => self.begin_flight(self.t, self.x),
             Phase::Stance => {
                 let stance = Stance::new(&self.params, self.foot);
-                self.ig.init(&stance, self.t, self.x, None);
+                self.ig.init(&stance, self.t, self.x);
                 Ok(())
             }
         }
@@ -666,7 +536,10 @@ impl RunningSim {
             touchdown_angle: touchdown_angle(&self.params, x[1], x[3]),
         };
         let stance = Stance::new(&self.params, self.foot);
-        self.ig.init(&stance, t, x, self.stance_first_step);
+        if let Some(h) = self.stance_first_step {
+            self.ig.set_initial_step(h);
+        }
+        self.ig.init(&stance, t, x);
     }
 
     fn begin_flight(&mut self, t: f64, x: Vector<4>) -> Result<(), SimError> {
@@ -779,7 +652,8 @@ impl RunningSim {
         let monitors: [&dyn crate::model::Guard<4>; 2] = [&midstance, &peak];
         let mut found = [None::<integrate::Crossing<4>>; 8];
         let mut n = 0;
-        let r = self.ig.advance(
+        let r = integrate::advance_monitored(
+            &mut self.ig,
             &stance,
             &guards,
             &monitors,
@@ -790,6 +664,7 @@ impl RunningSim {
                 }
             },
             t_cap,
+            MAX_STEPS_PER_CALL,
         )?;
         for c in found[..n].iter().flatten() {
             let kind = if c.guard == 0 {

@@ -5,7 +5,7 @@
 use super::RunningParams;
 use crate::math::Matrix;
 use crate::math::{Vec2, Vector};
-use crate::model::{Crossing, Guard, Linearization, MAX_TAYLOR_ORDER, TaylorField, VectorField};
+use crate::model::{Crossing, Guard, Linearization, VectorField};
 use nalgebra::Matrix2;
 
 /// Leg geometry in stance (§V): ℓ = ‖p − p_χ‖, û = (p − p_χ)/ℓ, s = ℓ0 − ℓ, ṡ = −ûᵀṗ.
@@ -134,119 +134,6 @@ impl VectorField<4> for Stance<'_> {
         let leg = LegKinematics::new(self.params, &self.foot, x);
         let a = leg.direction * self.force_per_mass(leg.compression, leg.compression_rate);
         Vector::<4>::new(x[1], a.x, x[3], a.y - self.params.gravity)
-    }
-}
-
-/// Series length of a stance jet: c₀..c_{MAX_TAYLOR_ORDER} plus the position term one order ahead.
-const JET_LEN: usize = MAX_TAYLOR_ORDER + 1;
-
-/// The intermediate series of the stance recurrences (see [`Stance`]'s [`TaylorField`] impl).
-#[derive(Clone, Debug)]
-pub struct StanceJet {
-    /// Position relative to the foot, P = p − p_χ (X and Y).
-    px: [f64; JET_LEN],
-    py: [f64; JET_LEN],
-    /// Leg length ℓ = √(X² + Y²).
-    l: [f64; JET_LEN],
-    /// Compression s = ℓ0 − ℓ and its rate ṡ = −ℓ̇.
-    s: [f64; JET_LEN],
-    sd: [f64; JET_LEN],
-    /// s² and h(s)/ε = s⁴/δ² − s².
-    s2: [f64; JET_LEN],
-    h: [f64; JET_LEN],
-    /// κ = (F/m)/ℓ, so that p̈ = κ·P − g.
-    kappa: [f64; JET_LEN],
-    inv_l0: f64,
-}
-
-/// Taylor coefficients of the stance flow, eqs. (14)–(15), written as p̈ = κ·P − g with
-/// κ = (F/m)/ℓ, F/m = ω·ε·h(s)·ṡ + ω²·s, s = ℓ0 − ℓ, ℓ = √(X² + Y²) and ṡ = −ℓ̇ (so ṡ needs no
-/// quotient: ṡ_m = −(m+1)·ℓ_{m+1}, and ℓ_{m+1} only needs positions to order m+1).
-///
-/// At each order the interior terms of all eight Cauchy sums (those not involving the
-/// coefficients being computed) are accumulated in one loop, and the end terms are then
-/// resolved in dependency order: ℓ, s², s⁴, h, h·ṡ, F, κ, κ·P.
-impl TaylorField<4> for Stance<'_> {
-    type Jet = StanceJet;
-
-    fn jet(&self, _t: f64, x: &Vector<4>, c: &mut [Vector<4>]) -> StanceJet {
-        let z = [0.0; JET_LEN];
-        let mut jet = StanceJet {
-            px: z,
-            py: z,
-            l: z,
-            s: z,
-            sd: z,
-            s2: z,
-            h: z,
-            kappa: z,
-            inv_l0: 0.0,
-        };
-        jet.px[0] = x[0] - self.foot.x;
-        jet.py[0] = x[2] - self.foot.y;
-        jet.l[0] = (jet.px[0] * jet.px[0] + jet.py[0] * jet.py[0]).sqrt();
-        jet.inv_l0 = 1.0 / jet.l[0];
-        jet.s[0] = self.params.leg_length - jet.l[0];
-        c[0] = *x;
-        jet
-    }
-
-    #[inline]
-    fn next_coefficient(&self, j: &mut StanceJet, c: &mut [Vector<4>], k: usize) {
-        let m = k - 1;
-        let inv_k = 1.0 / k as f64;
-        // Positions to order k from the velocities to order m.
-        j.px[k] = c[m][1] * inv_k;
-        j.py[k] = c[m][3] * inv_k;
-        // Interior terms i = 1..m−1 of the sums, with index pairs (i, m−i) (and (i, k−i) for ℓ).
-        let (mut sum_l, mut sum_s2, mut sum_s4, mut sum_g) = (0.0, 0.0, 0.0, 0.0);
-        let (mut sum_kappa, mut sum_ax, mut sum_ay) = (0.0, 0.0, 0.0);
-        for i in 1..m {
-            let (r, rk) = (m - i, k - i);
-            sum_l += j.px[i] * j.px[rk] + j.py[i] * j.py[rk] - j.l[i] * j.l[rk];
-            sum_s2 += j.s[i] * j.s[r];
-            sum_s4 += j.s2[i] * j.s2[r];
-            sum_g += j.h[i] * j.sd[r];
-            sum_kappa += j.l[i] * j.kappa[r];
-            sum_ax += j.kappa[i] * j.px[r];
-            sum_ay += j.kappa[i] * j.py[r];
-        }
-        // ℓ_k = ((X² + Y²)_k − Σᵢ₌₁ᵏ⁻¹ ℓᵢℓ_{k−i}) / 2ℓ₀; then s_k, ṡ_m.
-        if m >= 1 {
-            sum_l += j.px[m] * j.px[1] + j.py[m] * j.py[1] - j.l[m] * j.l[1];
-        }
-        let q_ends = 2.0 * (j.px[0] * j.px[k] + j.py[0] * j.py[k]);
-        j.l[k] = 0.5 * (q_ends + sum_l) * j.inv_l0;
-        j.s[k] = -j.l[k];
-        j.sd[m] = -(k as f64) * j.l[k];
-        // s², s⁴ and h(s)/ε = s⁴/δ² − s² at order m.
-        let (s2, s4) = if m == 0 {
-            let s2 = j.s[0] * j.s[0];
-            (s2, s2 * s2)
-        } else {
-            let s2 = 2.0 * j.s[0] * j.s[m] + sum_s2;
-            (s2, 2.0 * j.s2[0] * s2 + sum_s4)
-        };
-        j.s2[m] = s2;
-        j.h[m] = s4 * self.inv_amplitude2 - s2;
-        // (h·ṡ)_m, F/m and κ = (F/m)/ℓ.
-        let g = if m == 0 {
-            j.h[0] * j.sd[0]
-        } else {
-            j.h[0] * j.sd[m] + j.h[m] * j.sd[0] + sum_g
-        };
-        let f = self.damping_per_mass * g + self.stiffness_per_mass * j.s[m];
-        let kappa_tail = if m == 0 { 0.0 } else { j.l[m] * j.kappa[0] + sum_kappa };
-        j.kappa[m] = (f - kappa_tail) * j.inv_l0;
-        // p̈ = κ·P − g.
-        let (mut ax, mut ay) = (j.kappa[m] * j.px[0], j.kappa[m] * j.py[0]);
-        if m == 0 {
-            ay -= self.params.gravity;
-        } else {
-            ax += j.kappa[0] * j.px[m] + sum_ax;
-            ay += j.kappa[0] * j.py[m] + sum_ay;
-        }
-        c[k] = Vector::<4>::new(j.px[k], ax * inv_k, j.py[k], ay * inv_k);
     }
 }
 
