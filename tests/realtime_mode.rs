@@ -70,6 +70,7 @@ fn realtime_matches_adaptive_at_1ms_and_0_2ms() {
         );
         let (xa, xr) = (sim_a.state(), sim_r.state());
         let dpos = ((xa[0] - xr[0]).powi(2) + (xa[2] - xr[2]).powi(2)).sqrt();
+        eprintln!("dt = {dt}: position difference after 100 strides {dpos:e} m");
         assert!(
             dpos <= 1e-8,
             "dt = {dt}: position differs by {dpos:e} m after 100 strides"

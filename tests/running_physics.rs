@@ -23,6 +23,7 @@ fn energy_is_conserved_without_regulation_over_1000_strides() {
         sim.next_apex(&mut ()).unwrap();
         worst = worst.max((sim.energy() / e0 - 1.0).abs());
     }
+    eprintln!("relative energy drift over 1000 strides: {worst:e}");
     assert!(worst <= 1e-9, "relative energy drift {worst:e}");
 }
 
@@ -138,5 +139,6 @@ fn events_agree_with_a_much_tighter_run() {
             (a.t - b.t).abs()
         })
         .fold(0.0, f64::max);
+    eprintln!("worst event-time difference against rtol 1e-14: {worst:e} s");
     assert!(worst <= 1e-9, "worst event-time difference {worst:e} s");
 }

@@ -380,34 +380,36 @@ impl<const N: usize> DormandPrince853<N> {
                 return Err(IntegrateError::StepSizeTooSmall { t: self.t, h });
             }
             let (t, x) = (self.t, self.x);
+            // Each stage point is x + h·Σⱼ a_ij·k_j with the newest stage added last, scaled
+            // by a precomputed a_ij·h: the next evaluation waits on one multiply–add only.
             let k1 = self.f;
-            let k2 = sys.rhs(t + C2 * h, &(x + (k1 * A21) * h));
-            let k3 = sys.rhs(t + C3 * h, &(x + (k1 * A31 + k2 * A32) * h));
-            let k4 = sys.rhs(t + C4 * h, &(x + (k1 * A41 + k3 * A43) * h));
-            let k5 = sys.rhs(t + C5 * h, &(x + (k1 * A51 + k3 * A53 + k4 * A54) * h));
-            let k6 = sys.rhs(t + C6 * h, &(x + (k1 * A61 + k4 * A64 + k5 * A65) * h));
+            let k2 = sys.rhs(t + C2 * h, &(x + k1 * (A21 * h)));
+            let k3 = sys.rhs(t + C3 * h, &(x + k1 * (A31 * h) + k2 * (A32 * h)));
+            let k4 = sys.rhs(t + C4 * h, &(x + k1 * (A41 * h) + k3 * (A43 * h)));
+            let k5 = sys.rhs(
+                t + C5 * h,
+                &(x + (k1 * A51 + k3 * A53) * h + k4 * (A54 * h)),
+            );
+            let k6 = sys.rhs(
+                t + C6 * h,
+                &(x + (k1 * A61 + k4 * A64) * h + k5 * (A65 * h)),
+            );
             let k7 = sys.rhs(
                 t + C7 * h,
-                &(x + (k1 * A71 + k4 * A74 + k5 * A75 + k6 * A76) * h),
+                &(x + (k1 * A71 + k4 * A74 + k5 * A75) * h + k6 * (A76 * h)),
             );
             let k8 = sys.rhs(
                 t + C8 * h,
-                &(x + (k1 * A81 + k4 * A84 + k5 * A85 + k6 * A86 + k7 * A87) * h),
+                &(x + (k1 * A81 + k4 * A84 + k5 * A85 + k6 * A86) * h + k7 * (A87 * h)),
             );
             let k9 = sys.rhs(
                 t + C9 * h,
-                &(x + (k1 * A91 + k4 * A94 + k5 * A95 + k6 * A96 + k7 * A97 + k8 * A98) * h),
+                &(x + (k1 * A91 + k4 * A94 + k5 * A95 + k6 * A96 + k7 * A97) * h + k8 * (A98 * h)),
             );
             let k10 = sys.rhs(
                 t + C10 * h,
-                &(x + (k1 * A101
-                    + k4 * A104
-                    + k5 * A105
-                    + k6 * A106
-                    + k7 * A107
-                    + k8 * A108
-                    + k9 * A109)
-                    * h),
+                &(x + (k1 * A101 + k4 * A104 + k5 * A105 + k6 * A106 + k7 * A107 + k8 * A108) * h
+                    + k9 * (A109 * h)),
             );
             let k11 = sys.rhs(
                 t + C11 * h,
@@ -417,9 +419,9 @@ impl<const N: usize> DormandPrince853<N> {
                     + k6 * A116
                     + k7 * A117
                     + k8 * A118
-                    + k9 * A119
-                    + k10 * A1110)
-                    * h),
+                    + k9 * A119)
+                    * h
+                    + k10 * (A1110 * h)),
             );
             let t1 = if clamped { t_end } else { t + h };
             let k12 = sys.rhs(
@@ -431,9 +433,9 @@ impl<const N: usize> DormandPrince853<N> {
                     + k7 * A127
                     + k8 * A128
                     + k9 * A129
-                    + k10 * A1210
-                    + k11 * A1211)
-                    * h),
+                    + k10 * A1210)
+                    * h
+                    + k11 * (A1211 * h)),
             );
             self.stats.evaluations += 11;
             // The 8th-order increment (divided by h) and the new point.

@@ -74,6 +74,8 @@ pub struct Stance<'a> {
     inv_amplitude2: f64,
     /// ω² = k/m, the stiffness per unit mass [1/s²].
     stiffness_per_mass: f64,
+    /// 1/(2ℓ0), the liftoff guard's scale [1/m].
+    inv_two_leg_length: f64,
 }
 
 impl<'a> Stance<'a> {
@@ -85,6 +87,7 @@ impl<'a> Stance<'a> {
             damping_per_mass: params.omega() * params.energy_regulation,
             inv_amplitude2: 1.0 / (params.amplitude * params.amplitude),
             stiffness_per_mass: params.stiffness / params.mass,
+            inv_two_leg_length: 0.5 / params.leg_length,
         }
     }
 
@@ -113,15 +116,20 @@ impl<'a> Stance<'a> {
     /// Time derivative of the scalar leg force, dF/dt, along the flow (for the peak-force event).
     pub fn force_rate(&self, x: &Vector<4>) -> f64 {
         let p = self.params;
-        let leg = LegKinematics::new(p, &self.foot, x);
-        let (s, sd) = (leg.compression, leg.compression_rate);
+        // The leg kinematics with one division (1/ℓ = ℓ·(1/ℓ²)), as in `rhs`.
+        let (dx, dy) = (x[0] - self.foot.x, x[2] - self.foot.y);
+        let l2 = dx * dx + dy * dy;
+        let l = l2.sqrt();
+        let inv_l = l * (1.0 / l2);
+        let s = p.leg_length - l;
+        let sd = -(dx * x[1] + dy * x[3]) * inv_l;
         let f_m = self.force_per_mass(s, sd);
         let h = self.quartic(s);
         let dh = 4.0 * s * s * s * self.inv_amplitude2 - 2.0 * s;
         // s̈ = −(|v|² − ṡ²)/ℓ − ûᵀa, with ûᵀa = F/m − g·û_y.
         let v2 = x[1] * x[1] + x[3] * x[3];
-        let u_a = f_m - p.gravity * leg.direction.y;
-        let sdd = -(v2 - sd * sd) / leg.length - u_a;
+        let u_a = f_m - p.gravity * dy * inv_l;
+        let sdd = -(v2 - sd * sd) * inv_l - u_a;
         // dF/dt = k·ṡ + m·ω·ε·(h'(s)·ṡ² + h(s)·s̈).
         p.stiffness * sd + p.mass * self.damping_per_mass * (dh * sd * sd + h * sdd)
     }
@@ -130,10 +138,20 @@ impl<'a> Stance<'a> {
 impl VectorField<4> for Stance<'_> {
     #[inline]
     fn rhs(&self, _t: f64, x: &Vector<4>) -> Vector<4> {
-        // p̈ = (F/m)·û − g, eq. (14) divided by m.
-        let leg = LegKinematics::new(self.params, &self.foot, x);
-        let a = leg.direction * self.force_per_mass(leg.compression, leg.compression_rate);
-        Vector::<4>::new(x[1], a.x, x[3], a.y - self.params.gravity)
+        // p̈ = (F/m)·û − g = κ·P − g with κ = (F/m)/ℓ and P = p − p_χ, eq. (14) divided by m.
+        // This is the integrator's critical path: 1/ℓ = ℓ·(1/ℓ²) lets the division run
+        // alongside the square root, and κ = h(s)·(ω·ε·ṡ/ℓ) + ω²·s/ℓ puts the quartic h(s), the
+        // longest chain, one multiply–add from the end.
+        let (dx, dy) = (x[0] - self.foot.x, x[2] - self.foot.y);
+        let l2 = dx * dx + dy * dy;
+        let l = l2.sqrt();
+        let inv_l2 = 1.0 / l2;
+        let radial_speed = dx * x[1] + dy * x[3];
+        let inv_l = l * inv_l2;
+        let s = self.params.leg_length - l;
+        let damping_rate = self.damping_per_mass * (-radial_speed * inv_l2);
+        let kappa = self.quartic(s) * damping_rate + self.stiffness_per_mass * s * inv_l;
+        Vector::<4>::new(x[1], kappa * dx, x[3], kappa * dy - self.params.gravity)
     }
 }
 
@@ -174,14 +192,17 @@ impl Linearization<4> for Stance<'_> {
 }
 
 /// Liftoff guard: s = 0 with ṡ < 0 (s from positive to non-positive).
+///
+/// Its value is (ℓ0² − ℓ²)/(2ℓ0) = s·(ℓ0 + ℓ)/(2ℓ0): the sign and zero of s, and s itself to
+/// first order at liftoff, without a square root (this guard is evaluated at every step).
 #[derive(Clone, Copy, Debug)]
 pub struct LiftoffGuard<'a>(pub &'a Stance<'a>);
 
 impl Guard<4> for LiftoffGuard<'_> {
     fn value(&self, _t: f64, x: &Vector<4>) -> f64 {
-        // s = ℓ0 − ℓ, without the rest of the leg kinematics (this is the hot guard).
         let (dx, dy) = (x[0] - self.0.foot.x, x[2] - self.0.foot.y);
-        self.0.params.leg_length - (dx * dx + dy * dy).sqrt()
+        let l0 = self.0.params.leg_length;
+        (l0 * l0 - (dx * dx + dy * dy)) * self.0.inv_two_leg_length
     }
     fn direction(&self) -> Crossing {
         Crossing::PositiveToNonPositive
@@ -193,8 +214,9 @@ impl Guard<4> for LiftoffGuard<'_> {
 pub struct MaxCompressionGuard<'a>(pub &'a Stance<'a>);
 
 impl Guard<4> for MaxCompressionGuard<'_> {
+    /// ℓ·ṡ = −(p − p_χ)ᵀṗ: the sign and zero of ṡ (ℓ > 0) without a square root or division.
     fn value(&self, _t: f64, x: &Vector<4>) -> f64 {
-        LegKinematics::new(self.0.params, &self.0.foot, x).compression_rate
+        -((x[0] - self.0.foot.x) * x[1] + (x[2] - self.0.foot.y) * x[3])
     }
     fn direction(&self) -> Crossing {
         Crossing::PositiveToNonPositive
