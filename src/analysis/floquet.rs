@@ -43,11 +43,21 @@ pub struct ApexStability {
     pub amplitude_sensitivity: nalgebra::Vector2<f64>,
 }
 
-/// The eigenvalues of a 2 × 2 matrix, largest modulus first.
+/// Imaginary parts below this times ‖M‖ are roundoff: a double real eigenvalue is perturbed by
+/// up to about √ε·‖M‖ ≈ 1.5e-8·‖M‖, in general, and a complex pair that close to the real axis
+/// cannot be told from a real pair in floating point.
+pub(crate) const REAL_PAIR_TOLERANCE: f64 = 1e-8;
+
+/// The eigenvalues of a 2 × 2 matrix, largest modulus first; a pair whose imaginary parts are
+/// within [`REAL_PAIR_TOLERANCE`]·‖M‖ of zero is reported as a double real eigenvalue.
 pub fn eigenvalues_2x2(m: &Matrix2<f64>) -> [Multiplier; 2] {
     let tr = m.trace();
     let det = m.determinant();
-    let disc = 0.25 * tr * tr - det;
+    let mut disc = 0.25 * tr * tr - det;
+    let split = REAL_PAIR_TOLERANCE * m.norm().max(1.0);
+    if disc < 0.0 && -disc <= split * split {
+        disc = 0.0;
+    }
     let mut ev = if disc >= 0.0 {
         let r = disc.sqrt();
         [
@@ -280,4 +290,38 @@ pub fn fixed_point_amplitude_sensitivity(
             speed: f64::NAN,
             height: f64::NAN,
         })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_double_real_eigenvalue_split_by_roundoff_is_reported_real() {
+        // Q·J·Q⁻¹ for the Jordan block J = [[0.4, 1], [0, 0.4]] and a few rotations Q: the
+        // discriminant comes out at roundoff level, of either sign.
+        for k in 1..=12 {
+            let th = 0.37 * k as f64;
+            let q = Matrix2::new(th.cos(), -th.sin(), th.sin(), th.cos());
+            let m = q * Matrix2::new(0.4, 1.0, 0.0, 0.4) * q.transpose();
+            for ev in eigenvalues_2x2(&m) {
+                assert_eq!(ev.im, 0.0, "rotation {th}: {ev:?}");
+                assert!((ev.re - 0.4).abs() < 1e-7, "rotation {th}: {ev:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_genuine_complex_pair_is_kept() {
+        // A rotation by 0.3 rad scaled by 0.9: multipliers 0.9·e^{±0.3i}.
+        let (c, s) = (0.9 * 0.3f64.cos(), 0.9 * 0.3f64.sin());
+        let ev = eigenvalues_2x2(&Matrix2::new(c, -s, s, c));
+        assert!((ev[0].re - c).abs() < 1e-14 && (ev[0].im.abs() - s).abs() < 1e-14);
+        assert_eq!(ev[0].im, -ev[1].im);
+        assert!((ev[0].modulus() - 0.9).abs() < 1e-14);
+        // A pair above the roundoff rule stays complex: im = 1e-6 with ‖M‖ ≈ 0.7 (the closed form
+        // loses digits to the cancellation in tr²/4 − det: about ε·0.25/(2·1e-6) ≈ 1e-11).
+        let ev = eigenvalues_2x2(&Matrix2::new(0.5, -1e-6, 1e-6, 0.5));
+        assert!((ev[0].im.abs() - 1e-6).abs() < 1e-10, "{ev:?}");
+    }
 }

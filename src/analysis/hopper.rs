@@ -10,7 +10,7 @@
 //! restricted to (z₁, ż₁). The monodromy's multipliers are ν = (1, μ₁, 0, 0): 1 along the flow,
 //! the two zeros from the impact, which removes the foot's (z₂, ż₂) perturbations (eq. 30).
 
-use super::floquet::{Multiplier, eigenvalues_2x2};
+use super::floquet::{Multiplier, REAL_PAIR_TOLERANCE, eigenvalues_2x2};
 use super::saltation::{SaltationError, flow_to_guard, saltation_matrix, section_projection};
 use crate::integrate::{self, Advance, DormandPrince853, IntegrateError, Tolerance};
 use crate::math::Matrix;
@@ -359,11 +359,6 @@ pub fn eigenvalues_4x4(m: &Matrix<4>) -> Result<[Multiplier; 4], HopperError> {
     out.sort_by(|a, b| b.modulus().total_cmp(&a.modulus()));
     Ok(out)
 }
-
-/// Imaginary parts below this times ‖M‖ are roundoff: a double real eigenvalue is perturbed by
-/// up to about √ε·‖M‖ ≈ 1.5e-8·‖M‖, in general, and a complex pair that close to the real axis
-/// cannot be told from a real pair in floating point.
-const REAL_PAIR_TOLERANCE: f64 = 1e-8;
 
 /// Newton residual tolerance on ‖u_e − u₀‖ (m and m/s).
 pub const NEWTON_TOLERANCE: f64 = 1e-11;
