@@ -26,7 +26,7 @@
 // The coefficients are quoted with the 30 digits of their published definition.
 #![allow(clippy::excessive_precision)]
 
-use super::{DenseIntegrator, IntegrateError, Stats, Tolerance, hermite, rms};
+use super::{IntegrateError, Stats, Tolerance, hermite, rms};
 use crate::math::Vector;
 use crate::model::VectorField;
 
@@ -686,41 +686,7 @@ impl<const N: usize> DormandPrince853<N> {
     }
 }
 
-impl<const N: usize> DenseIntegrator<N> for DormandPrince853<N> {
-    fn init<S: VectorField<N>>(&mut self, sys: &S, t0: f64, x0: Vector<N>) {
-        DormandPrince853::init(self, sys, t0, x0)
-    }
-    fn step<S: VectorField<N>>(&mut self, sys: &S, t_end: f64) -> Result<(), IntegrateError> {
-        DormandPrince853::step(self, sys, t_end)
-    }
-    fn t(&self) -> f64 {
-        self.t
-    }
-    fn t_prev(&self) -> f64 {
-        self.t_prev
-    }
-    fn x(&self) -> &Vector<N> {
-        &self.x
-    }
-    fn interpolate(&self, t: f64) -> Vector<N> {
-        DormandPrince853::interpolate(self, t)
-    }
-    fn prepare_dense<S: VectorField<N>>(&mut self, sys: &S) {
-        DormandPrince853::prepare_dense(self, sys)
-    }
-    fn hermite(&self, t: f64) -> Vector<N> {
-        DormandPrince853::hermite(self, t)
-    }
-    fn rewind_to(&mut self, t: f64) -> Vector<N> {
-        DormandPrince853::rewind_to(self, t)
-    }
-    fn last_step(&self) -> (f64, f64) {
-        DormandPrince853::last_step(self)
-    }
-    fn stats(&self) -> Stats {
-        self.stats
-    }
-}
+super::forward_dense_integrator!(DormandPrince853);
 
 #[cfg(test)]
 mod tests {

@@ -10,7 +10,7 @@
 //! - E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I*, 2nd ed.,
 //!   §II.4 (step-size control, starting step) and §II.6 (dense output of DOPRI5).
 
-use super::{DenseIntegrator, IntegrateError, rms};
+use super::{IntegrateError, rms};
 use crate::math::Vector;
 use crate::model::VectorField;
 
@@ -319,39 +319,14 @@ impl<const N: usize> DormandPrince54<N> {
         self.x = x;
         x
     }
+
+    /// The dense output is built by every step: nothing to do.
+    pub fn prepare_dense<S: VectorField<N>>(&mut self, _sys: &S) {}
+
+    /// DOPRI5's dense output needs no extra evaluation: it serves as the cheap interpolant too.
+    pub fn hermite(&self, t: f64) -> Vector<N> {
+        self.interpolate(t)
+    }
 }
 
-impl<const N: usize> DenseIntegrator<N> for DormandPrince54<N> {
-    fn init<S: VectorField<N>>(&mut self, sys: &S, t0: f64, x0: Vector<N>) {
-        DormandPrince54::init(self, sys, t0, x0)
-    }
-    fn step<S: VectorField<N>>(&mut self, sys: &S, t_end: f64) -> Result<(), IntegrateError> {
-        DormandPrince54::step(self, sys, t_end)
-    }
-    fn t(&self) -> f64 {
-        self.t
-    }
-    fn t_prev(&self) -> f64 {
-        self.t_prev
-    }
-    fn x(&self) -> &Vector<N> {
-        &self.x
-    }
-    fn prepare_dense<S: VectorField<N>>(&mut self, _sys: &S) {}
-    fn interpolate(&self, t: f64) -> Vector<N> {
-        DormandPrince54::interpolate(self, t)
-    }
-    /// DOPRI5's dense output needs no extra evaluation: it serves as the cheap interpolant too.
-    fn hermite(&self, t: f64) -> Vector<N> {
-        DormandPrince54::interpolate(self, t)
-    }
-    fn rewind_to(&mut self, t: f64) -> Vector<N> {
-        DormandPrince54::rewind_to(self, t)
-    }
-    fn last_step(&self) -> (f64, f64) {
-        DormandPrince54::last_step(self)
-    }
-    fn stats(&self) -> Stats {
-        self.stats
-    }
-}
+super::forward_dense_integrator!(DormandPrince54);

@@ -55,6 +55,53 @@ pub trait DenseIntegrator<const N: usize> {
     fn stats(&self) -> Stats;
 }
 
+/// Implements [`DenseIntegrator`] for a Runge–Kutta integrator type by forwarding every method
+/// to the type's inherent method of the same name (so both read the same).
+macro_rules! forward_dense_integrator {
+    ($ty:ident) => {
+        impl<const N: usize> $crate::integrate::DenseIntegrator<N> for $ty<N> {
+            fn init<S: VectorField<N>>(&mut self, sys: &S, t0: f64, x0: Vector<N>) {
+                $ty::init(self, sys, t0, x0)
+            }
+            fn step<S: VectorField<N>>(
+                &mut self,
+                sys: &S,
+                t_end: f64,
+            ) -> Result<(), $crate::integrate::IntegrateError> {
+                $ty::step(self, sys, t_end)
+            }
+            fn t(&self) -> f64 {
+                $ty::t(self)
+            }
+            fn t_prev(&self) -> f64 {
+                $ty::t_prev(self)
+            }
+            fn x(&self) -> &Vector<N> {
+                $ty::x(self)
+            }
+            fn prepare_dense<S: VectorField<N>>(&mut self, sys: &S) {
+                $ty::prepare_dense(self, sys)
+            }
+            fn interpolate(&self, t: f64) -> Vector<N> {
+                $ty::interpolate(self, t)
+            }
+            fn hermite(&self, t: f64) -> Vector<N> {
+                $ty::hermite(self, t)
+            }
+            fn rewind_to(&mut self, t: f64) -> Vector<N> {
+                $ty::rewind_to(self, t)
+            }
+            fn last_step(&self) -> (f64, f64) {
+                $ty::last_step(self)
+            }
+            fn stats(&self) -> $crate::integrate::Stats {
+                $ty::stats(self)
+            }
+        }
+    };
+}
+pub(crate) use forward_dense_integrator;
+
 /// The cubic Hermite interpolant at θ ∈ [0, 1] of a step of size `h` from (x0, f0) to (x1, f1).
 #[inline]
 pub fn hermite<const N: usize>(
