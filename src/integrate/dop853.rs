@@ -3,9 +3,10 @@
 //!
 //! Twelve stages of order 8, first-same-as-last (the thirteenth evaluation, at the new point,
 //! is the next step's first stage), and three more stages for the continuous extension of
-//! order 7, built only for a step that needs it ([`DormandPrince853::prepare_dense`]). The local error is estimated by the embedded 5th- and 3rd-order
-//! solutions combined as err = err₅² / √(err₅² + 0.01·err₃²) (Hairer–Nørsett–Wanner I, §II.10),
-//! which behaves like an 8th-order estimate for the step-size controller. No allocation: all
+//! order 7, built only for a step that needs it ([`DormandPrince853::prepare_dense`]). The local
+//! error is estimated by the embedded 5th- and 3rd-order solutions combined as
+//! err = err₅² / √(err₅² + 0.01·err₃²) (Hairer–Nørsett–Wanner I, §II.10), which behaves like an
+//! 8th-order estimate for the step-size controller. No allocation: all
 //! stages are fixed-size vectors on the stack.
 //!
 //! Per accepted step this costs 12 evaluations (11 stages and the FSAL point; 15 with the dense

@@ -26,8 +26,10 @@ impl LegKinematics {
     #[inline]
     pub fn new(params: &RunningParams, foot: &Vec2, x: &Vector<4>) -> Self {
         let d = Vec2::new(x[0] - foot.x, x[2] - foot.y);
-        let length = d.norm();
-        let direction = d / length;
+        let length2 = d.norm_squared();
+        let length = length2.sqrt();
+        // 1/ℓ = ℓ·(1/ℓ²): one division, beside the square root.
+        let direction = d * (length * (1.0 / length2));
         let compression = params.leg_length - length;
         let compression_rate = -(direction.x * x[1] + direction.y * x[3]);
         Self {
@@ -116,20 +118,15 @@ impl<'a> Stance<'a> {
     /// Time derivative of the scalar leg force, dF/dt, along the flow (for the peak-force event).
     pub fn force_rate(&self, x: &Vector<4>) -> f64 {
         let p = self.params;
-        // The leg kinematics with one division (1/ℓ = ℓ·(1/ℓ²)), as in `rhs`.
-        let (dx, dy) = (x[0] - self.foot.x, x[2] - self.foot.y);
-        let l2 = dx * dx + dy * dy;
-        let l = l2.sqrt();
-        let inv_l = l * (1.0 / l2);
-        let s = p.leg_length - l;
-        let sd = -(dx * x[1] + dy * x[3]) * inv_l;
+        let leg = LegKinematics::new(p, &self.foot, x);
+        let (s, sd) = (leg.compression, leg.compression_rate);
         let f_m = self.force_per_mass(s, sd);
         let h = self.quartic(s);
         let dh = 4.0 * s * s * s * self.inv_amplitude2 - 2.0 * s;
         // s̈ = −(|v|² − ṡ²)/ℓ − ûᵀa, with ûᵀa = F/m − g·û_y.
         let v2 = x[1] * x[1] + x[3] * x[3];
-        let u_a = f_m - p.gravity * dy * inv_l;
-        let sdd = -(v2 - sd * sd) * inv_l - u_a;
+        let u_a = f_m - p.gravity * leg.direction.y;
+        let sdd = -(v2 - sd * sd) / leg.length - u_a;
         // dF/dt = k·ṡ + m·ω·ε·(h'(s)·ṡ² + h(s)·s̈).
         p.stiffness * sd + p.mass * self.damping_per_mass * (dh * sd * sd + h * sdd)
     }
