@@ -6,29 +6,43 @@ use quartic_gait::analysis::floquet::apex_stability;
 use quartic_gait::analysis::{SHOOTING_TOLERANCE, fixed_point};
 use quartic_gait::integrate::Tolerance;
 use quartic_gait::model::running::RunningParams;
-use quartic_gait::sim::RunningSim;
+use quartic_gait::sim::{RunningSim, StanceMonitors};
 
 fn strides(c: &mut Criterion) {
     let p = RunningParams::marathon();
     let lc = fixed_point(p, None).expect("marathon limit cycle");
     let mut g = c.benchmark_group("marathon");
     g.throughput(Throughput::Elements(100));
-    g.bench_function("100 strides, Tolerance::DEFAULT", |b| {
-        b.iter(|| {
-            let mut sim = RunningSim::at_apex(
-                p,
-                0.0,
-                lc.fixed_point[1],
-                lc.apex_height,
-                Tolerance::DEFAULT,
-            )
-            .expect("start");
-            for _ in 0..100 {
-                sim.next_apex(&mut ()).expect("stride");
-            }
-            sim.t()
-        })
-    });
+    // The apex return map (touchdown, liftoff, apex) and the full event set (also maximum
+    // compression and peak force): the same trajectory, at the same tolerance.
+    for (name, monitors) in [
+        (
+            "100 strides, Tolerance::DEFAULT, apex map",
+            StanceMonitors::None,
+        ),
+        (
+            "100 strides, Tolerance::DEFAULT, all stance events",
+            StanceMonitors::All,
+        ),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let mut sim = RunningSim::at_apex(
+                    p,
+                    0.0,
+                    lc.fixed_point[1],
+                    lc.apex_height,
+                    Tolerance::DEFAULT,
+                )
+                .expect("start")
+                .with_monitors(monitors);
+                for _ in 0..100 {
+                    sim.next_apex(&mut ()).expect("stride");
+                }
+                sim.t()
+            })
+        });
+    }
     g.throughput(Throughput::Elements(1));
     g.bench_function("fixed point (Newton shooting)", |b| {
         b.iter(|| fixed_point(p, Some((5.46, 0.92))).expect("fixed point"))

@@ -4,7 +4,7 @@
 mod common;
 use quartic_gait::integrate::Tolerance;
 use quartic_gait::model::running::RunningParams;
-use quartic_gait::sim::{EventKind, RunningSim};
+use quartic_gait::sim::{EventKind, RunningSim, StanceMonitors};
 
 fn conservative() -> RunningParams {
     RunningParams {
@@ -141,4 +141,41 @@ fn events_agree_with_a_much_tighter_run() {
         .fold(0.0, f64::max);
     eprintln!("worst event-time difference against rtol 1e-14: {worst:e} s");
     assert!(worst <= 1e-9, "worst event-time difference {worst:e} s");
+}
+
+#[test]
+fn stance_monitors_change_what_is_reported_not_the_trajectory() {
+    // StanceMonitors::None (the apex map's setting) gives the same apexes bit for bit, no
+    // MaxCompression or PeakForce events, and NaN for the stance fields they would fill.
+    let start = |m| {
+        RunningSim::at_apex(
+            RunningParams::marathon(),
+            0.0,
+            5.2,
+            0.95,
+            Tolerance::DEFAULT,
+        )
+        .unwrap()
+        .with_monitors(m)
+    };
+    let (mut all, mut none) = (start(StanceMonitors::All), start(StanceMonitors::None));
+    let (mut ev_all, mut ev_none) = (Vec::new(), Vec::new());
+    for _ in 0..50 {
+        let (a, b) = (
+            all.next_apex(&mut ev_all).unwrap(),
+            none.next_apex(&mut ev_none).unwrap(),
+        );
+        assert_eq!(a, b);
+        assert!(all.stance().peak_force > 0.0 && all.stance().max_compression > 0.0);
+        assert!(none.stance().peak_force.is_nan() && none.stance().max_compression.is_nan());
+        assert_eq!(all.stance().t_liftoff, none.stance().t_liftoff);
+    }
+    let count = |ev: &[quartic_gait::sim::Event], k| ev.iter().filter(|e| e.kind == k).count();
+    for k in [EventKind::MaxCompression, EventKind::PeakForce] {
+        assert_eq!(count(&ev_all, k), 50, "{k:?}");
+        assert_eq!(count(&ev_none, k), 0, "{k:?}");
+    }
+    for k in [EventKind::Touchdown, EventKind::Liftoff, EventKind::Apex] {
+        assert_eq!(count(&ev_all, k), count(&ev_none, k), "{k:?}");
+    }
 }

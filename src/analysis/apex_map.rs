@@ -5,7 +5,7 @@ use super::AnalysisError;
 use crate::integrate::Tolerance;
 use crate::math::{Matrix, Vec2, Vector};
 use crate::model::running::RunningParams;
-use crate::sim::{ApexState, RunningSim, SimError};
+use crate::sim::{ApexState, RunningSim, SimError, StanceMonitors};
 
 /// Gait metrics of one stride from apex to apex (Table III's quantities).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -55,9 +55,17 @@ impl ApexMap {
         Ok((apex, metrics(&sim, apex.t)))
     }
 
+    /// The next apex P(z) from z = (ẋ, h) alone: [`stride`](Self::stride) without the stance
+    /// monitors (the same apex, at less cost).
+    pub fn next_apex(&self, speed: f64, height: f64) -> Result<ApexState, SimError> {
+        RunningSim::at_apex(self.params, 0.0, speed, height, self.tol)?
+            .with_monitors(StanceMonitors::None)
+            .next_apex(&mut ())
+    }
+
     /// P(z) − z for z = (ẋ, h).
     pub fn residual(&self, z: &Vector<2>) -> Result<Vector<2>, SimError> {
-        let (a, _) = self.stride(z[0], z[1])?;
+        let a = self.next_apex(z[0], z[1])?;
         Ok(Vector::<2>::new(a.speed() - z[0], a.height() - z[1]))
     }
 
@@ -70,8 +78,8 @@ impl ApexMap {
             let mut zm = *z;
             zp[k] += dk;
             zm[k] -= dk;
-            let (ap, _) = self.stride(zp[0], zp[1])?;
-            let (am, _) = self.stride(zm[0], zm[1])?;
+            let ap = self.next_apex(zp[0], zp[1])?;
+            let am = self.next_apex(zm[0], zm[1])?;
             j[(0, k)] = (ap.speed() - am.speed()) / (2.0 * dk);
             j[(1, k)] = (ap.height() - am.height()) / (2.0 * dk);
         }
@@ -120,7 +128,8 @@ pub fn iterate_from_touchdown(
     max_strides: usize,
     integration: Tolerance,
 ) -> Result<Convergence, AnalysisError> {
-    let mut sim = RunningSim::at_touchdown(params, 0.0, velocity, integration)?;
+    let mut sim = RunningSim::at_touchdown(params, 0.0, velocity, integration)?
+        .with_monitors(StanceMonitors::None);
     let mut prev = Vector::<4>::new(0.0, velocity.x, 0.0, velocity.y);
     let mut t_prev = 0.0;
     let mut error = f64::INFINITY;

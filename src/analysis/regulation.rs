@@ -246,8 +246,8 @@ impl SpeedController {
                 .params
                 .with_amplitude(delta)
                 .map_err(|e| AnalysisError::Sim(e.into()))?;
-            let (apex, _) = ApexMap { params, tol }
-                .stride(z.0, z.1)
+            let apex = ApexMap { params, tol }
+                .next_apex(z.0, z.1)
                 .map_err(AnalysisError::from)?;
             z = (apex.speed(), apex.height());
             out.push((z.0, z.1, delta));

@@ -303,8 +303,8 @@ pub fn quartic_cell(
             let (mut v1, mut h1) = (v * (1.0 + d.speed), h + d.height);
             let mut n = 0;
             while n < d.strides {
-                match map.stride(v1, h1) {
-                    Ok((a, _)) if a.speed() > 0.0 && a.height().is_finite() => {
+                match map.next_apex(v1, h1) {
+                    Ok(a) if a.speed() > 0.0 && a.height().is_finite() => {
                         (v1, h1) = (a.speed(), a.height());
                         n += 1;
                     }

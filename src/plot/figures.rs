@@ -349,8 +349,8 @@ fn apex_convergence(p: RunningParams) -> Result<Panels, PlotError> {
         let mut sp = vec![(0.0, v)];
         let mut hp = vec![(0.0, h)];
         for k in 1..=strides {
-            match map.stride(v, h) {
-                Ok((a, _)) => {
+            match map.next_apex(v, h) {
+                Ok(a) => {
                     (v, h) = (a.speed(), a.height());
                     sp.push((k as f64, v));
                     hp.push((k as f64, h));

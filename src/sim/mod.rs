@@ -6,5 +6,5 @@ pub mod running;
 
 pub use running::{
     ApexState, Event, EventBuffer, EventKind, EventSink, Phase, RunningSim, Sample, SimError,
-    StanceRecord,
+    StanceMonitors, StanceRecord,
 };

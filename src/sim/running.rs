@@ -238,6 +238,20 @@ pub struct Sample {
     pub last_apex_speed: f64,
 }
 
+/// Which stance events a [`RunningSim`] looks for besides liftoff and falls.
+///
+/// The monitors never change the trajectory, only what is reported: the apex return map needs
+/// touchdown, liftoff and apex alone, and skips the cost of locating the other two.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum StanceMonitors {
+    /// [`EventKind::MaxCompression`] and [`EventKind::PeakForce`] events, and the
+    /// [`StanceRecord`]'s `max_compression`, `t_max_compression` and `peak_force` (the default).
+    #[default]
+    All,
+    /// Neither: those three [`StanceRecord`] fields are NaN.
+    None,
+}
+
 /// Simulation failures.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum SimError {
@@ -317,6 +331,7 @@ pub struct RunningSim {
     /// First step of the last stance, the first step of the next one (the step-size proposal
     /// left at liftoff is tuned to the end of stance and is often rejected at touchdown).
     stance_first_step: Option<f64>,
+    monitors: StanceMonitors,
     queue: EventQueue,
 }
 
@@ -426,9 +441,22 @@ impl RunningSim {
             last_apex_speed: f64::NAN,
             fallen_at: None,
             stance_first_step: None,
+            monitors: StanceMonitors::All,
             ig: DormandPrince853::new(tol),
             queue: EventQueue::default(),
         }
+    }
+
+    /// Chooses the stance monitors (from the next touchdown on; [`StanceMonitors::All`] by
+    /// default).
+    pub fn with_monitors(mut self, monitors: StanceMonitors) -> Self {
+        self.monitors = monitors;
+        if monitors == StanceMonitors::None {
+            self.stance.max_compression = f64::NAN;
+            self.stance.t_max_compression = f64::NAN;
+            self.stance.peak_force = f64::NAN;
+        }
+        self
     }
 
     /// Parameters in force.
@@ -524,15 +552,16 @@ impl RunningSim {
         self.phase = Phase::Stance;
         self.stride += 1;
         self.touchdown_position = Vec2::new(x[0], x[2]);
+        let monitored = self.monitors == StanceMonitors::All;
         self.stance = StanceRecord {
             t_touchdown: t,
             t_liftoff: f64::NAN,
             touchdown_state: x,
             liftoff_state: x,
             foot: self.foot,
-            max_compression: 0.0,
-            t_max_compression: t,
-            peak_force: 0.0,
+            max_compression: if monitored { 0.0 } else { f64::NAN },
+            t_max_compression: if monitored { t } else { f64::NAN },
+            peak_force: if monitored { 0.0 } else { f64::NAN },
             touchdown_angle: touchdown_angle(&self.params, x[1], x[3]),
         };
         let stance = Stance::new(&self.params, self.foot);
@@ -649,14 +678,18 @@ impl RunningSim {
         let midstance = MaxCompressionGuard(&stance);
         let peak = PeakForceGuard(&stance);
         let guards: [&dyn crate::model::Guard<4>; 2] = [&liftoff, &fall];
-        let monitors: [&dyn crate::model::Guard<4>; 2] = [&midstance, &peak];
+        let all: [&dyn crate::model::Guard<4>; 2] = [&midstance, &peak];
+        let monitors = match self.monitors {
+            StanceMonitors::All => &all[..],
+            StanceMonitors::None => &[],
+        };
         let mut found = [None::<integrate::Crossing<4>>; 8];
         let mut n = 0;
         let r = integrate::advance_monitored(
             &mut self.ig,
             &stance,
             &guards,
-            &monitors,
+            monitors,
             &mut |c| {
                 if n < found.len() {
                     found[n] = Some(c);
