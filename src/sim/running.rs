@@ -3,9 +3,10 @@
 //!
 //! Flight is solved in closed form ([`Ballistic`]); stance is integrated by Dormand–Prince 8(5,3)
 //! ([`DormandPrince853`]) with the liftoff guard and the mid-stance and peak-force monitors
-//! located on its dense output. At the default tolerance it takes about a quarter of the steps
-//! of Dormand–Prince 5(4) (27 against 110 accepted steps per marathon stride), and the cost of
-//! the guard scan is per step.
+//! located on its dense output (the monitors can be switched off, [`StanceMonitors`], where only
+//! the apexes matter). At the default tolerance it takes about a quarter of the steps of
+//! Dormand–Prince 5(4) (26 against 110 accepted steps per marathon stride), and the cost of the
+//! guard scan is per step.
 //! Nothing here allocates after construction.
 
 use crate::integrate::{self, Advance, DormandPrince853, IntegrateError, Tolerance};
