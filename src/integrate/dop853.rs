@@ -28,7 +28,7 @@
 #![allow(clippy::excessive_precision)]
 
 use super::{IntegrateError, Stats, Tolerance, hermite, rms};
-use crate::math::Vector;
+use crate::math::{Vector, add_scaled};
 use crate::model::VectorField;
 
 // Nodes c_i, weights b_i of the 8th-order solution, the 3rd-order weights b̂ (BHH, on stages
@@ -389,61 +389,79 @@ impl<const N: usize> DormandPrince853<N> {
             }
             let (t, x) = (self.t, self.x);
             // Each stage point is x + h·Σⱼ a_ij·k_j with the newest stage added last, scaled
-            // by a precomputed a_ij·h: the next evaluation waits on one multiply–add only.
+            // by a precomputed a_ij·h: the next evaluation waits on one multiply–add only
+            // (fused where the target has FMA).
             let k1 = self.f;
-            let k2 = sys.rhs(t + C2 * h, &(x + k1 * (A21 * h)));
-            let k3 = sys.rhs(t + C3 * h, &(x + k1 * (A31 * h) + k2 * (A32 * h)));
-            let k4 = sys.rhs(t + C4 * h, &(x + k1 * (A41 * h) + k3 * (A43 * h)));
+            let k2 = sys.rhs(t + C2 * h, &add_scaled(x, A21 * h, &k1));
+            let k3 = sys.rhs(t + C3 * h, &add_scaled(x + k1 * (A31 * h), A32 * h, &k2));
+            let k4 = sys.rhs(t + C4 * h, &add_scaled(x + k1 * (A41 * h), A43 * h, &k3));
             let k5 = sys.rhs(
                 t + C5 * h,
-                &(x + (k1 * A51 + k3 * A53) * h + k4 * (A54 * h)),
+                &add_scaled(x + (k1 * A51 + k3 * A53) * h, A54 * h, &k4),
             );
             let k6 = sys.rhs(
                 t + C6 * h,
-                &(x + (k1 * A61 + k4 * A64) * h + k5 * (A65 * h)),
+                &add_scaled(x + (k1 * A61 + k4 * A64) * h, A65 * h, &k5),
             );
             let k7 = sys.rhs(
                 t + C7 * h,
-                &(x + (k1 * A71 + k4 * A74 + k5 * A75) * h + k6 * (A76 * h)),
+                &add_scaled(x + (k1 * A71 + k4 * A74 + k5 * A75) * h, A76 * h, &k6),
             );
             let k8 = sys.rhs(
                 t + C8 * h,
-                &(x + (k1 * A81 + k4 * A84 + k5 * A85 + k6 * A86) * h + k7 * (A87 * h)),
+                &add_scaled(
+                    x + (k1 * A81 + k4 * A84 + k5 * A85 + k6 * A86) * h,
+                    A87 * h,
+                    &k7,
+                ),
             );
             let k9 = sys.rhs(
                 t + C9 * h,
-                &(x + (k1 * A91 + k4 * A94 + k5 * A95 + k6 * A96 + k7 * A97) * h + k8 * (A98 * h)),
+                &add_scaled(
+                    x + (k1 * A91 + k4 * A94 + k5 * A95 + k6 * A96 + k7 * A97) * h,
+                    A98 * h,
+                    &k8,
+                ),
             );
             let k10 = sys.rhs(
                 t + C10 * h,
-                &(x + (k1 * A101 + k4 * A104 + k5 * A105 + k6 * A106 + k7 * A107 + k8 * A108) * h
-                    + k9 * (A109 * h)),
+                &add_scaled(
+                    x + (k1 * A101 + k4 * A104 + k5 * A105 + k6 * A106 + k7 * A107 + k8 * A108) * h,
+                    A109 * h,
+                    &k9,
+                ),
             );
             let k11 = sys.rhs(
                 t + C11 * h,
-                &(x + (k1 * A111
-                    + k4 * A114
-                    + k5 * A115
-                    + k6 * A116
-                    + k7 * A117
-                    + k8 * A118
-                    + k9 * A119)
-                    * h
-                    + k10 * (A1110 * h)),
+                &add_scaled(
+                    x + (k1 * A111
+                        + k4 * A114
+                        + k5 * A115
+                        + k6 * A116
+                        + k7 * A117
+                        + k8 * A118
+                        + k9 * A119)
+                        * h,
+                    A1110 * h,
+                    &k10,
+                ),
             );
             let t1 = if clamped { t_end } else { t + h };
             let k12 = sys.rhs(
                 t1,
-                &(x + (k1 * A121
-                    + k4 * A124
-                    + k5 * A125
-                    + k6 * A126
-                    + k7 * A127
-                    + k8 * A128
-                    + k9 * A129
-                    + k10 * A1210)
-                    * h
-                    + k11 * (A1211 * h)),
+                &add_scaled(
+                    x + (k1 * A121
+                        + k4 * A124
+                        + k5 * A125
+                        + k6 * A126
+                        + k7 * A127
+                        + k8 * A128
+                        + k9 * A129
+                        + k10 * A1210)
+                        * h,
+                    A1211 * h,
+                    &k11,
+                ),
             );
             self.stats.evaluations += 11;
             // The 8th-order increment (divided by h) and the new point.

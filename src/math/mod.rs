@@ -10,3 +10,24 @@ pub type Matrix<const N: usize> = nalgebra::SMatrix<f64, N, N>;
 pub type Vec2 = nalgebra::Vector2<f64>;
 
 pub mod roots;
+
+/// Whether [`mul_add`] and [`add_scaled`] fuse (one rounding): on targets with hardware FMA
+/// (x86-64 built with `-C target-cpu=native` or `x86-64-v3` on a CPU that has it, aarch64).
+/// Elsewhere `f64::mul_add` is a library call, so they multiply and add.
+pub const FUSED: bool = cfg!(any(target_feature = "fma", target_arch = "aarch64"));
+
+/// a·b + c: fused where the target has FMA ([`FUSED`]), else a multiply and an add.
+#[inline(always)]
+pub fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+    if FUSED { a.mul_add(b, c) } else { a * b + c }
+}
+
+/// y + c·x component-wise, fused where the target has FMA ([`FUSED`]).
+#[inline(always)]
+pub fn add_scaled<const N: usize>(y: Vector<N>, c: f64, x: &Vector<N>) -> Vector<N> {
+    if FUSED {
+        y.zip_map(x, |y, x| x.mul_add(c, y))
+    } else {
+        y + x * c
+    }
+}

@@ -4,7 +4,7 @@
 
 use super::RunningParams;
 use crate::math::Matrix;
-use crate::math::{Vec2, Vector};
+use crate::math::{Vec2, Vector, mul_add};
 use crate::model::{Crossing, Guard, Linearization, VectorField};
 use nalgebra::Matrix2;
 
@@ -97,7 +97,7 @@ impl<'a> Stance<'a> {
     #[inline]
     fn quartic(&self, s: f64) -> f64 {
         let s2 = s * s;
-        s2 * s2 * self.inv_amplitude2 - s2
+        mul_add(s2 * s2, self.inv_amplitude2, -s2)
     }
 
     /// The leg-force magnitude of eq. (15) divided by m:
@@ -140,15 +140,25 @@ impl VectorField<4> for Stance<'_> {
         // alongside the square root, and κ = h(s)·(ω·ε·ṡ/ℓ) + ω²·s/ℓ puts the quartic h(s), the
         // longest chain, one multiply–add from the end.
         let (dx, dy) = (x[0] - self.foot.x, x[2] - self.foot.y);
-        let l2 = dx * dx + dy * dy;
+        // The multiply–adds fuse where the target has FMA (`math::FUSED`).
+        let l2 = mul_add(dx, dx, dy * dy);
         let l = l2.sqrt();
         let inv_l2 = 1.0 / l2;
-        let radial_speed = dx * x[1] + dy * x[3];
+        let radial_speed = mul_add(dx, x[1], dy * x[3]);
         let inv_l = l * inv_l2;
         let s = self.params.leg_length - l;
         let damping_rate = self.damping_per_mass * (-radial_speed * inv_l2);
-        let kappa = self.quartic(s) * damping_rate + self.stiffness_per_mass * s * inv_l;
-        Vector::<4>::new(x[1], kappa * dx, x[3], kappa * dy - self.params.gravity)
+        let kappa = mul_add(
+            self.quartic(s),
+            damping_rate,
+            self.stiffness_per_mass * s * inv_l,
+        );
+        Vector::<4>::new(
+            x[1],
+            kappa * dx,
+            x[3],
+            mul_add(kappa, dy, -self.params.gravity),
+        )
     }
 }
 
