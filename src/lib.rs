@@ -9,7 +9,9 @@
 //! `math → model → integrate → sim → analysis`; `params` and the binaries sit on top.
 //! The model code is pure (no I/O, no allocation); only the ROS layer knows about ROS.
 #![warn(missing_docs)]
-#![forbid(unsafe_code)]
+// One `unsafe` block is allowed, with its reason: the call of the stance loop compiled for
+// AVX2 and FMA after checking the CPU has them (`sim::running::advance_stance`).
+#![deny(unsafe_code)]
 
 pub mod analysis;
 pub mod bag;

@@ -28,7 +28,7 @@
 #![allow(clippy::excessive_precision)]
 
 use super::{IntegrateError, Stats, Tolerance, hermite, rms};
-use crate::math::{Vector, add_scaled};
+use crate::math::{Vector, add_scaled_when};
 use crate::model::VectorField;
 
 // Nodes c_i, weights b_i of the 8th-order solution, the 3rd-order weights b̂ (BHH, on stages
@@ -388,28 +388,41 @@ impl<const N: usize> DormandPrince853<N> {
                 return Err(IntegrateError::StepSizeTooSmall { t: self.t, h });
             }
             let (t, x) = (self.t, self.x);
+            let fused = sys.fused_multiply_add();
             // Each stage point is x + h·Σⱼ a_ij·k_j with the newest stage added last, scaled
             // by a precomputed a_ij·h: the next evaluation waits on one multiply–add only
             // (fused where the target has FMA).
             let k1 = self.f;
-            let k2 = sys.rhs(t + C2 * h, &add_scaled(x, A21 * h, &k1));
-            let k3 = sys.rhs(t + C3 * h, &add_scaled(x + k1 * (A31 * h), A32 * h, &k2));
-            let k4 = sys.rhs(t + C4 * h, &add_scaled(x + k1 * (A41 * h), A43 * h, &k3));
+            let k2 = sys.rhs(t + C2 * h, &add_scaled_when(fused, x, A21 * h, &k1));
+            let k3 = sys.rhs(
+                t + C3 * h,
+                &add_scaled_when(fused, x + k1 * (A31 * h), A32 * h, &k2),
+            );
+            let k4 = sys.rhs(
+                t + C4 * h,
+                &add_scaled_when(fused, x + k1 * (A41 * h), A43 * h, &k3),
+            );
             let k5 = sys.rhs(
                 t + C5 * h,
-                &add_scaled(x + (k1 * A51 + k3 * A53) * h, A54 * h, &k4),
+                &add_scaled_when(fused, x + (k1 * A51 + k3 * A53) * h, A54 * h, &k4),
             );
             let k6 = sys.rhs(
                 t + C6 * h,
-                &add_scaled(x + (k1 * A61 + k4 * A64) * h, A65 * h, &k5),
+                &add_scaled_when(fused, x + (k1 * A61 + k4 * A64) * h, A65 * h, &k5),
             );
             let k7 = sys.rhs(
                 t + C7 * h,
-                &add_scaled(x + (k1 * A71 + k4 * A74 + k5 * A75) * h, A76 * h, &k6),
+                &add_scaled_when(
+                    fused,
+                    x + (k1 * A71 + k4 * A74 + k5 * A75) * h,
+                    A76 * h,
+                    &k6,
+                ),
             );
             let k8 = sys.rhs(
                 t + C8 * h,
-                &add_scaled(
+                &add_scaled_when(
+                    fused,
                     x + (k1 * A81 + k4 * A84 + k5 * A85 + k6 * A86) * h,
                     A87 * h,
                     &k7,
@@ -417,7 +430,8 @@ impl<const N: usize> DormandPrince853<N> {
             );
             let k9 = sys.rhs(
                 t + C9 * h,
-                &add_scaled(
+                &add_scaled_when(
+                    fused,
                     x + (k1 * A91 + k4 * A94 + k5 * A95 + k6 * A96 + k7 * A97) * h,
                     A98 * h,
                     &k8,
@@ -425,7 +439,8 @@ impl<const N: usize> DormandPrince853<N> {
             );
             let k10 = sys.rhs(
                 t + C10 * h,
-                &add_scaled(
+                &add_scaled_when(
+                    fused,
                     x + (k1 * A101 + k4 * A104 + k5 * A105 + k6 * A106 + k7 * A107 + k8 * A108) * h,
                     A109 * h,
                     &k9,
@@ -433,7 +448,8 @@ impl<const N: usize> DormandPrince853<N> {
             );
             let k11 = sys.rhs(
                 t + C11 * h,
-                &add_scaled(
+                &add_scaled_when(
+                    fused,
                     x + (k1 * A111
                         + k4 * A114
                         + k5 * A115
@@ -449,7 +465,8 @@ impl<const N: usize> DormandPrince853<N> {
             let t1 = if clamped { t_end } else { t + h };
             let k12 = sys.rhs(
                 t1,
-                &add_scaled(
+                &add_scaled_when(
+                    fused,
                     x + (k1 * A121
                         + k4 * A124
                         + k5 * A125

@@ -19,13 +19,25 @@ pub const FUSED: bool = cfg!(any(target_feature = "fma", target_arch = "aarch64"
 /// a·b + c: fused where the target has FMA ([`FUSED`]), else a multiply and an add.
 #[inline(always)]
 pub fn mul_add(a: f64, b: f64, c: f64) -> f64 {
-    if FUSED { a.mul_add(b, c) } else { a * b + c }
+    mul_add_when(FUSED, a, b, c)
 }
 
-/// y + c·x component-wise, fused where the target has FMA ([`FUSED`]).
+/// a·b + c, fused if `fused` (a constant at each call site; only in code compiled for FMA,
+/// where `f64::mul_add` is one instruction).
 #[inline(always)]
-pub fn add_scaled<const N: usize>(y: Vector<N>, c: f64, x: &Vector<N>) -> Vector<N> {
-    if FUSED {
+pub fn mul_add_when(fused: bool, a: f64, b: f64, c: f64) -> f64 {
+    if fused { a.mul_add(b, c) } else { a * b + c }
+}
+
+/// y + c·x component-wise, fused if `fused` (as for [`mul_add_when`]).
+#[inline(always)]
+pub fn add_scaled_when<const N: usize>(
+    fused: bool,
+    y: Vector<N>,
+    c: f64,
+    x: &Vector<N>,
+) -> Vector<N> {
+    if fused {
         y.zip_map(x, |y, x| x.mul_add(c, y))
     } else {
         y + x * c

@@ -19,6 +19,12 @@ pub mod two_mass_hopper;
 
 /// A vector field ẋ = f(t, x) of dimension `N`.
 pub trait VectorField<const N: usize> {
+    /// Whether integrators may fuse their multiply–adds for this system: true for fields meant
+    /// for code compiled with FMA (see `math::FUSED`). A constant for each type.
+    #[inline(always)]
+    fn fused_multiply_add(&self) -> bool {
+        crate::math::FUSED
+    }
     /// The time derivative of the state, f(t, x).
     fn rhs(&self, t: f64, x: &Vector<N>) -> Vector<N>;
 }

@@ -18,6 +18,6 @@ pub use flight::{
 };
 pub use params::{PARAMETER_NAMES, RunningParams};
 pub use stance::{
-    FallGuard, LegKinematics, LiftoffGuard, MaxCompressionGuard, PeakForceGuard, Stance,
-    leg_damping, leg_force,
+    FallGuard, FusedStance, LegKinematics, LiftoffGuard, MaxCompressionGuard, PeakForceGuard,
+    Stance, leg_damping, leg_force,
 };

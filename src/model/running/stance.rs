@@ -4,7 +4,7 @@
 
 use super::RunningParams;
 use crate::math::Matrix;
-use crate::math::{Vec2, Vector, mul_add};
+use crate::math::{Vec2, Vector, mul_add, mul_add_when};
 use crate::model::{Crossing, Guard, Linearization, VectorField};
 use nalgebra::Matrix2;
 
@@ -135,30 +135,48 @@ impl<'a> Stance<'a> {
 impl VectorField<4> for Stance<'_> {
     #[inline]
     fn rhs(&self, _t: f64, x: &Vector<4>) -> Vector<4> {
+        self.acceleration_field::<{ crate::math::FUSED }>(x)
+    }
+}
+
+/// The same stance field with its multiply–adds fused, for code compiled with FMA (the
+/// simulator's run-time dispatch on CPUs that have it); the trajectory differs from
+/// [`Stance`]'s only by rounding.
+#[derive(Clone, Copy, Debug)]
+pub struct FusedStance<'a>(pub Stance<'a>);
+
+impl VectorField<4> for FusedStance<'_> {
+    #[inline(always)]
+    fn fused_multiply_add(&self) -> bool {
+        true
+    }
+    #[inline]
+    fn rhs(&self, _t: f64, x: &Vector<4>) -> Vector<4> {
+        self.0.acceleration_field::<true>(x)
+    }
+}
+
+impl Stance<'_> {
+    /// f(x) of eq. (14), with its multiply–adds fused if `FUSED`.
+    #[inline(always)]
+    fn acceleration_field<const FUSED: bool>(&self, x: &Vector<4>) -> Vector<4> {
         // p̈ = (F/m)·û − g = κ·P − g with κ = (F/m)/ℓ and P = p − p_χ, eq. (14) divided by m.
         // This is the integrator's critical path: 1/ℓ = ℓ·(1/ℓ²) lets the division run
         // alongside the square root, and κ = h(s)·(ω·ε·ṡ/ℓ) + ω²·s/ℓ puts the quartic h(s), the
         // longest chain, one multiply–add from the end.
+        let fma = |a: f64, b: f64, c: f64| mul_add_when(FUSED, a, b, c);
         let (dx, dy) = (x[0] - self.foot.x, x[2] - self.foot.y);
-        // The multiply–adds fuse where the target has FMA (`math::FUSED`).
-        let l2 = mul_add(dx, dx, dy * dy);
+        let l2 = fma(dx, dx, dy * dy);
         let l = l2.sqrt();
         let inv_l2 = 1.0 / l2;
-        let radial_speed = mul_add(dx, x[1], dy * x[3]);
+        let radial_speed = fma(dx, x[1], dy * x[3]);
         let inv_l = l * inv_l2;
         let s = self.params.leg_length - l;
         let damping_rate = self.damping_per_mass * (-radial_speed * inv_l2);
-        let kappa = mul_add(
-            self.quartic(s),
-            damping_rate,
-            self.stiffness_per_mass * s * inv_l,
-        );
-        Vector::<4>::new(
-            x[1],
-            kappa * dx,
-            x[3],
-            mul_add(kappa, dy, -self.params.gravity),
-        )
+        let s2 = s * s;
+        let quartic = fma(s2 * s2, self.inv_amplitude2, -s2);
+        let kappa = fma(quartic, damping_rate, self.stiffness_per_mass * s * inv_l);
+        Vector::<4>::new(x[1], kappa * dx, x[3], fma(kappa, dy, -self.params.gravity))
     }
 }
 
