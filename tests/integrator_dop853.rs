@@ -75,3 +75,65 @@ fn stance_events_agree_with_dopri5() {
     // The same events at well under half the steps.
     assert!(2 * ig8.stats().accepted < ig5.stats().accepted);
 }
+
+#[test]
+fn fused_stance_field_and_events_agree_with_the_plain_ones() {
+    // FusedStance (the run-time FMA path) is the same field up to rounding: a few ulps per
+    // evaluation, and the same liftoff to 1e-12 s and 1e-11 (state) after a whole stance. On a
+    // CPU without FMA `f64::mul_add` is computed in software, with the same (exact) rounding.
+    use quartic_gait::model::VectorField;
+    use quartic_gait::model::running::FusedStance;
+    let p = RunningParams::marathon();
+    let (vx, vy) = (5.4, -1.2);
+    let o = vbla_direction(&p, vx, vy);
+    let x0 = Vector::<4>::new(0.0, vx, -p.leg_length * o.y, vy);
+    let plain = Stance::new(&p, Vec2::new(p.leg_length * o.x, 0.0));
+    let fused = FusedStance(plain);
+    assert!(fused.fused_multiply_add());
+    for k in 0..50 {
+        let x = x0 + Vector::<4>::new(0.01 * k as f64, 0.02, -0.002 * k as f64, 0.05);
+        let (a, b) = (plain.rhs(0.0, &x), fused.rhs(0.0, &x));
+        assert!((a - b).norm() <= 1e-13 * a.norm(), "{a} vs {b}");
+    }
+    let liftoff = LiftoffGuard(&plain);
+    let run = |sys: &dyn Fn(&mut DormandPrince853<4>) -> Advance<4>| {
+        let mut ig = DormandPrince853::<4>::new(Tolerance::DEFAULT);
+        sys(&mut ig)
+    };
+    let a = run(&|ig| {
+        ig.init(&plain, 0.0, x0);
+        integrate::advance(ig, &plain, &[&liftoff as &dyn Guard<4>], 1.0, 100_000).unwrap()
+    });
+    let b = run(&|ig| {
+        ig.init(&fused, 0.0, x0);
+        integrate::advance(ig, &fused, &[&liftoff as &dyn Guard<4>], 1.0, 100_000).unwrap()
+    });
+    let (Advance::Event(a), Advance::Event(b)) = (a, b) else {
+        panic!("no liftoff: {a:?} {b:?}");
+    };
+    assert!((a.t - b.t).abs() < 1e-12, "liftoff {} vs {}", a.t, b.t);
+    assert!((a.x - b.x).norm() < 1e-11, "{} vs {}", a.x, b.x);
+    // The simulator runs the fused copy exactly when the CPU has AVX2 and FMA (or the build
+    // fuses everywhere): its liftoff is bit for bit that of the matching field.
+    #[cfg(target_arch = "x86_64")]
+    let fma =
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma");
+    #[cfg(not(target_arch = "x86_64"))]
+    let fma = false;
+    let mut sim =
+        quartic_gait::sim::RunningSim::at_touchdown(p, 0.0, Vec2::new(vx, vy), Tolerance::DEFAULT)
+            .unwrap()
+            .with_monitors(quartic_gait::sim::StanceMonitors::None);
+    let lo = loop {
+        let e = sim.next_event(f64::INFINITY).unwrap().expect("event");
+        if e.kind == quartic_gait::sim::EventKind::Liftoff {
+            break e;
+        }
+    };
+    let expected = if fma || quartic_gait::math::FUSED {
+        b
+    } else {
+        a
+    };
+    assert_eq!((lo.t, lo.x), (expected.t, expected.x), "fma = {fma}");
+}
