@@ -239,18 +239,23 @@ pub struct Sample {
     pub last_apex_speed: f64,
 }
 
-type StanceGuards<'g> = [&'g dyn crate::model::Guard<4>];
+/// One stance integration: the field, its guards and monitors (as for
+/// [`integrate::advance_monitored`]) and the time to stop at.
+#[derive(Clone, Copy)]
+struct StanceRun<'a> {
+    stance: &'a Stance<'a>,
+    guards: &'a [&'a dyn crate::model::Guard<4>],
+    monitors: &'a [&'a dyn crate::model::Guard<4>],
+    t_cap: f64,
+}
 
-/// Integrates the stance to `t_cap` or the first guard crossing ([`integrate::advance_monitored`]).
-/// On an x86-64 CPU with AVX2 and FMA, in a build for any x86-64, the same code runs compiled
-/// for those ([`advance_stance_fused`]): +7 to +15 % strides/s.
+/// Integrates the stance to `run.t_cap` or the first guard crossing. On an x86-64 CPU with AVX2
+/// and FMA, in the default build (for any x86-64), the same code runs compiled for those
+/// ([`advance_stance_fused`]): +5 to +11 % strides/s.
 fn advance_stance(
     ig: &mut DormandPrince853<4>,
-    stance: &Stance,
-    guards: &StanceGuards,
-    monitors: &StanceGuards,
+    run: &StanceRun,
     on_monitor: &mut dyn FnMut(integrate::Crossing<4>),
-    t_cap: f64,
 ) -> Result<Advance<4>, IntegrateError> {
     #[cfg(target_arch = "x86_64")]
     if !crate::math::FUSED
@@ -259,8 +264,14 @@ fn advance_stance(
     {
         // SAFETY: the CPU has both target features (detected just above).
         #[allow(unsafe_code)]
-        return unsafe { advance_stance_fused(ig, stance, guards, monitors, on_monitor, t_cap) };
+        return unsafe { advance_stance_fused(ig, run, on_monitor) };
     }
+    let StanceRun {
+        stance,
+        guards,
+        monitors,
+        t_cap,
+    } = *run;
     integrate::advance_monitored(
         ig,
         stance,
@@ -278,15 +289,19 @@ fn advance_stance(
 #[target_feature(enable = "avx2,fma")]
 fn advance_stance_fused(
     ig: &mut DormandPrince853<4>,
-    stance: &Stance,
-    guards: &StanceGuards,
-    monitors: &StanceGuards,
+    run: &StanceRun,
     on_monitor: &mut dyn FnMut(integrate::Crossing<4>),
-    t_cap: f64,
 ) -> Result<Advance<4>, IntegrateError> {
+    let StanceRun {
+        stance,
+        guards,
+        monitors,
+        t_cap,
+    } = *run;
+    let fused = FusedStance(*stance);
     integrate::advance_monitored(
         ig,
-        &FusedStance(*stance),
+        &fused,
         guards,
         monitors,
         on_monitor,
@@ -742,19 +757,18 @@ impl RunningSim {
         };
         let mut found = [None::<integrate::Crossing<4>>; 8];
         let mut n = 0;
-        let r = advance_stance(
-            &mut self.ig,
-            &stance,
-            &guards,
+        let run = StanceRun {
+            stance: &stance,
+            guards: &guards,
             monitors,
-            &mut |c| {
-                if n < found.len() {
-                    found[n] = Some(c);
-                    n += 1;
-                }
-            },
             t_cap,
-        )?;
+        };
+        let r = advance_stance(&mut self.ig, &run, &mut |c| {
+            if n < found.len() {
+                found[n] = Some(c);
+                n += 1;
+            }
+        })?;
         for c in found[..n].iter().flatten() {
             let kind = if c.guard == 0 {
                 let s = LegKinematics::new(&params, &self.foot, &c.x).compression;
