@@ -241,12 +241,33 @@ pub struct Sample {
 
 /// One stance integration: the field, its guards and monitors (as for
 /// [`integrate::advance_monitored`]) and the time to stop at.
-#[derive(Clone, Copy)]
 struct StanceRun<'a> {
     stance: &'a Stance<'a>,
     guards: &'a [&'a dyn crate::model::Guard<4>],
     monitors: &'a [&'a dyn crate::model::Guard<4>],
     t_cap: f64,
+}
+
+impl StanceRun<'_> {
+    /// [`integrate::advance_monitored`] with the vector field `sys` (this stance's, or its fused
+    /// copy); always inlined, so that it is compiled with its caller's target features.
+    #[inline(always)]
+    fn advance<S: crate::model::VectorField<4>>(
+        &self,
+        ig: &mut DormandPrince853<4>,
+        sys: &S,
+        on_monitor: &mut dyn FnMut(integrate::Crossing<4>),
+    ) -> Result<Advance<4>, IntegrateError> {
+        integrate::advance_monitored(
+            ig,
+            sys,
+            self.guards,
+            self.monitors,
+            on_monitor,
+            self.t_cap,
+            MAX_STEPS_PER_CALL,
+        )
+    }
 }
 
 /// Integrates the stance to `run.t_cap` or the first guard crossing. On an x86-64 CPU with AVX2
@@ -266,21 +287,7 @@ fn advance_stance(
         #[allow(unsafe_code)]
         return unsafe { advance_stance_fused(ig, run, on_monitor) };
     }
-    let StanceRun {
-        stance,
-        guards,
-        monitors,
-        t_cap,
-    } = *run;
-    integrate::advance_monitored(
-        ig,
-        stance,
-        guards,
-        monitors,
-        on_monitor,
-        t_cap,
-        MAX_STEPS_PER_CALL,
-    )
+    run.advance(ig, run.stance, on_monitor)
 }
 
 /// [`advance_stance`] compiled for AVX2 and FMA, with the stance field's and the integrator's
@@ -292,22 +299,7 @@ fn advance_stance_fused(
     run: &StanceRun,
     on_monitor: &mut dyn FnMut(integrate::Crossing<4>),
 ) -> Result<Advance<4>, IntegrateError> {
-    let StanceRun {
-        stance,
-        guards,
-        monitors,
-        t_cap,
-    } = *run;
-    let fused = FusedStance(*stance);
-    integrate::advance_monitored(
-        ig,
-        &fused,
-        guards,
-        monitors,
-        on_monitor,
-        t_cap,
-        MAX_STEPS_PER_CALL,
-    )
+    run.advance(ig, &FusedStance(*run.stance), on_monitor)
 }
 
 /// Which stance events a [`RunningSim`] looks for besides liftoff and falls.
