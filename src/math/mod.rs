@@ -11,16 +11,11 @@ pub type Vec2 = nalgebra::Vector2<f64>;
 
 pub mod roots;
 
-/// Whether [`mul_add`] and [`add_scaled`] fuse (one rounding): on targets with hardware FMA
-/// (x86-64 built with `-C target-cpu=native` or `x86-64-v3` on a CPU that has it, aarch64).
-/// Elsewhere `f64::mul_add` is a library call, so they multiply and add.
+/// Whether the whole build has hardware FMA (x86-64 built with `-C target-cpu=native` or
+/// `x86-64-v3` on a CPU that has it, aarch64), so that [`mul_add_when`] and [`add_scaled_when`]
+/// may fuse everywhere. Elsewhere `f64::mul_add` is a library call and only code compiled for
+/// FMA (the simulator's run-time dispatch) fuses.
 pub const FUSED: bool = cfg!(any(target_feature = "fma", target_arch = "aarch64"));
-
-/// a·b + c: fused where the target has FMA ([`FUSED`]), else a multiply and an add.
-#[inline(always)]
-pub fn mul_add(a: f64, b: f64, c: f64) -> f64 {
-    mul_add_when(FUSED, a, b, c)
-}
 
 /// a·b + c, fused if `fused` (a constant at each call site; only in code compiled for FMA,
 /// where `f64::mul_add` is one instruction).

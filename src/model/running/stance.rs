@@ -4,7 +4,7 @@
 
 use super::RunningParams;
 use crate::math::Matrix;
-use crate::math::{Vec2, Vector, mul_add, mul_add_when};
+use crate::math::{Vec2, Vector, mul_add_when};
 use crate::model::{Crossing, Guard, Linearization, VectorField};
 use nalgebra::Matrix2;
 
@@ -96,8 +96,14 @@ impl<'a> Stance<'a> {
     /// h(s)/ε = s⁴/δ² − s², the quartic energy function without ε (Fig. 1), with 1/δ² precomputed.
     #[inline]
     fn quartic(&self, s: f64) -> f64 {
+        self.quartic_when(crate::math::FUSED, s)
+    }
+
+    /// [`quartic`](Self::quartic), its multiply–add fused if `fused`.
+    #[inline(always)]
+    fn quartic_when(&self, fused: bool, s: f64) -> f64 {
         let s2 = s * s;
-        mul_add(s2 * s2, self.inv_amplitude2, -s2)
+        mul_add_when(fused, s2 * s2, self.inv_amplitude2, -s2)
     }
 
     /// The leg-force magnitude of eq. (15) divided by m:
@@ -173,8 +179,7 @@ impl Stance<'_> {
         let inv_l = l * inv_l2;
         let s = self.params.leg_length - l;
         let damping_rate = self.damping_per_mass * (-radial_speed * inv_l2);
-        let s2 = s * s;
-        let quartic = fma(s2 * s2, self.inv_amplitude2, -s2);
+        let quartic = self.quartic_when(FUSED, s);
         let kappa = fma(quartic, damping_rate, self.stiffness_per_mass * s * inv_l);
         Vector::<4>::new(x[1], kappa * dx, x[3], fma(kappa, dy, -self.params.gravity))
     }
