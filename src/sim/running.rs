@@ -167,6 +167,16 @@ impl StanceRecord {
     pub fn contact_time(&self) -> f64 {
         self.t_liftoff - self.t_touchdown
     }
+
+    /// Marks what only the monitors fill as unknown (NaN), under [`StanceMonitors::None`].
+    fn without_monitors(self) -> Self {
+        Self {
+            max_compression: f64::NAN,
+            t_max_compression: f64::NAN,
+            peak_force: f64::NAN,
+            ..self
+        }
+    }
 }
 
 /// An apex (a point of the Poincaré section Σ, §V).
@@ -511,14 +521,12 @@ impl RunningSim {
         }
     }
 
-    /// Chooses the stance monitors (from the next touchdown on; [`StanceMonitors::All`] by
+    /// Chooses the stance monitors, for the stance in progress too ([`StanceMonitors::All`] by
     /// default).
     pub fn with_monitors(mut self, monitors: StanceMonitors) -> Self {
         self.monitors = monitors;
         if monitors == StanceMonitors::None {
-            self.stance.max_compression = f64::NAN;
-            self.stance.t_max_compression = f64::NAN;
-            self.stance.peak_force = f64::NAN;
+            self.stance = self.stance.without_monitors();
         }
         self
     }
@@ -616,18 +624,20 @@ impl RunningSim {
         self.phase = Phase::Stance;
         self.stride += 1;
         self.touchdown_position = Vec2::new(x[0], x[2]);
-        let monitored = self.monitors == StanceMonitors::All;
         self.stance = StanceRecord {
             t_touchdown: t,
             t_liftoff: f64::NAN,
             touchdown_state: x,
             liftoff_state: x,
             foot: self.foot,
-            max_compression: if monitored { 0.0 } else { f64::NAN },
-            t_max_compression: if monitored { t } else { f64::NAN },
-            peak_force: if monitored { 0.0 } else { f64::NAN },
+            max_compression: 0.0,
+            t_max_compression: t,
+            peak_force: 0.0,
             touchdown_angle: touchdown_angle(&self.params, x[1], x[3]),
         };
+        if self.monitors == StanceMonitors::None {
+            self.stance = self.stance.without_monitors();
+        }
         let stance = Stance::new(&self.params, self.foot);
         if let Some(h) = self.stance_first_step {
             self.ig.set_initial_step(h);
