@@ -1,0 +1,362 @@
+"""Anchoring controller: a rigid-body monopod runs on the quartic running model (issue 13).
+
+Pure Python, no ROS and no MuJoCo import: ``anchor_node.py`` (later) and ``offline_trial.py``
+(now) fill a :class:`RobotState` from the robot's sensors and a :class:`StrideParams` from the
+node's ``gait_state`` each control tick, call :meth:`AnchorController.step`, and send the returned
+leg force and hip torque to the actuators.
+
+The three parts (Raibert's decomposition, with the template's force law and leg placement):
+
+* **Stance, leg force.**
+  ``impedance``: the template's law, eq. (15), evaluated on the robot's *own* leg,
+  F = k·s + c·(s⁴/δ² − s²)·ṡ with s = ℓ0 − ℓ, k = m·ω², c = m·ω·ε. The parameters are latched
+  at the robot's touchdown for the whole stance (the node may change δ at its own apex, which can
+  fall inside the robot's stance; the force must not jump).
+  ``force``: the leg actuator tracks the template's published force magnitude F_ref (the node
+  runs with ``feedback: resync``, so its stance is phase-locked to the robot's), plus a weak
+  spring on the compression error, F = F_ref + k_e·(s − s_ref), so that a few milliseconds of
+  phase error between the two touchdowns cannot let the leg collapse or kick.
+* **Stance, posture.** Hip torque regulates the torso pitch (PD). The torso reference leans back
+  by the amount the coming flight swing will pitch it forward (angular momentum is conserved in
+  flight, so the swing can only be compensated in stance).
+* **Flight, leg placement.** The hip places the leg along the VBLA direction of the robot's own
+  CoM velocity, eq. (13), 𝒪 = (1 − μ)·v − μ·g·ẑ, in the world frame (leg world angle = torso
+  pitch + hip angle). The swing is a quintic in the leg's world angle timed to the flight that is
+  actually coming (touchdown predicted from the measured CoM state with the template's own
+  touchdown rule), the leg is shortened during the swing (foot clearance computed from the
+  predicted hip height) and is back at ℓ0, still, a hold time before the predicted touchdown;
+  during the hold the leg retracts (rotates backwards) at a set rate so that it reaches the VBLA
+  angle at the predicted touchdown with the foot moving back, which cuts the touchdown impact.
+
+Angles: pitch positive nose-down (rotation about the world y axis, x towards −z); the leg's world
+angle φ is positive with the foot behind the hip; foot = hip + ℓ·(−sin φ, −cos φ).
+SI units throughout.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+FLIGHT, STANCE = "flight", "stance"
+
+
+@dataclasses.dataclass
+class StrideParams:
+    """The template parameters the node publishes in ``gait_state`` (per stride)."""
+
+    leg_length: float   # ℓ0 [m]
+    stiffness: float    # k = m·ω² [N/m]
+    damping: float      # c = m·ω·ε [N·s/m³]; quartic damping d(s) = c·(s⁴/δ² − s²)
+    amplitude: float    # δ [m]
+    vbla_mu: float      # μ of eq. (13)
+    gravity: float      # g [m/s²]
+
+
+@dataclasses.dataclass
+class ForceReference:
+    """The template's published stance reference (force mode; node in ``feedback: resync``)."""
+
+    force: float             # leg-force magnitude F_ref [N] (0 in the template's flight)
+    compression: float       # template leg compression s_ref [m]
+    compression_rate: float  # template ṡ_ref [m/s]
+    in_stance: bool          # template phase
+
+
+@dataclasses.dataclass
+class RobotState:
+    """What the robot measures each tick (world frame, z up)."""
+
+    t: float            # time [s]
+    hip_x: float        # hip position [m] (the torso frame origin)
+    hip_z: float
+    com_vx: float       # CoM velocity [m/s]
+    com_vz: float
+    pitch: float        # torso pitch [rad], + nose-down
+    pitch_rate: float   # [rad/s]
+    hip: float          # hip joint angle (leg relative to torso) [rad], + foot behind
+    hip_rate: float     # [rad/s]
+    leg_s: float        # leg compression s = ℓ0 − ℓ (prismatic joint) [m]
+    leg_sd: float       # ṡ [m/s]
+    foot_force: float   # foot normal contact force [N] (contact sensor)
+    foot_z: float       # foot centre height [m] (kinematics)
+
+
+@dataclasses.dataclass
+class RobotModel:
+    """Mass properties the feed-forward terms need (values of ``monopod.xml``)."""
+
+    leg_rest_length: float = 1.0   # mechanical rest length (the q = 0 stop) [m]
+    foot_radius: float = 0.025     # [m]
+    torso_inertia: float = 4.73    # torso pitch inertia about its CoM [kg·m²]
+    hip_side_inertia: float = 0.047  # thigh about the hip (2·0.1² + 0.007) + hip armature 0.02
+    unsprung_mass: float = 1.10    # shank + foot [kg]
+    unsprung_axial_extra: float = 0.05  # leg-transmission armature (axial only) [kg]
+    unsprung_com: float = 0.7023   # shank+foot CoM distance from the hip at s = 0 [m]
+    unsprung_inertia: float = 0.0478  # about its own CoM [kg·m²]
+    max_leg_force: float = 3000.0  # actuator limits [N], [N·m]
+    max_hip_torque: float = 300.0
+
+    def leg_inertia(self, s: float) -> float:
+        """Leg (thigh + shank + foot) inertia about the hip at compression s [kg·m²]."""
+        r = self.unsprung_com - s
+        return self.hip_side_inertia + self.unsprung_inertia + self.unsprung_mass * r * r
+
+
+@dataclasses.dataclass
+class Gains:
+    """Controller gains (the values used for the NOTES.md results)."""
+
+    # Contact detection.
+    touchdown_force: float = 5.0     # foot force that starts a stance [N]
+    min_flight: float = 0.02         # debounce: a stance cannot start sooner after liftoff [s]
+    min_stance: float = 0.03         # debounce: a liftoff cannot come sooner after touchdown [s]
+    liftoff_s: float = 0.0015        # s below which a stance may end (with ṡ ≤ 0) [m]
+    # Stance posture: PD on torso pitch (torque on the torso), reference lean.
+    pitch_kp: float = 1500.0         # [N·m/rad]
+    pitch_kd: float = 120.0          # [N·m·s/rad]
+    pitch_ref: float = 0.0           # constant part of the stance pitch reference [rad]
+    pitch_lean_gain: float = 0.5     # fraction of the predicted flight pitch change leaned back
+    # Flight: swing servo on the leg's world angle (computed torque + PD), leg length servo.
+    swing_omega: float = 45.0        # closed-loop bandwidth of the angle servo [rad/s]
+    swing_zeta: float = 0.9
+    leg_omega: float = 70.0          # leg-length servo bandwidth [rad/s]
+    leg_zeta: float = 1.0
+    hold_fraction: float = 0.25      # leg at ℓ0 and on target this share of the flight early
+    min_hold: float = 0.02           # [s]
+    min_swing: float = 0.05          # shortest planned swing [s]
+    retraction_rate: float = 2.0     # backward leg rotation during the hold [rad/s]
+    clearance: float = 0.04          # foot clearance at mid-swing [m]
+    min_shortening: float = 0.06     # [m]
+    max_shortening: float = 0.30     # [m]
+    # Force mode: spring on the compression error.
+    force_k_err: float = 2500.0      # k_e [N/m]
+    force_c_err: float = 0.0         # [N·s/m]
+
+
+def vbla_angle(vx: float, vz: float, mu: float, g: float) -> float:
+    """World leg angle φ of the VBLA direction 𝒪 = (1 − μ)·v − μ·g·ẑ, eq. (13).
+
+    foot direction = 𝒪/‖𝒪‖ = (−sin φ, −cos φ)  ⇒  φ = atan2(−𝒪x, −𝒪z).
+    """
+    ox = (1.0 - mu) * vx
+    oz = (1.0 - mu) * vz - mu * g
+    return math.atan2(-ox, -oz)
+
+
+def predict_touchdown(hip_z: float, vx: float, vz: float, floor: float, l0: float, mu: float,
+                      g: float) -> float:
+    """Time from now to the template's touchdown (the VBLA foot point at ℓ0 reaching the floor
+    while descending), for a ballistic hip; the template's guard of §V applied to the robot."""
+    t_a = max(vz, 0.0) / g
+
+    def f(t):
+        vzt = vz - g * t
+        ox, oz = (1.0 - mu) * vx, (1.0 - mu) * vzt - mu * g
+        return hip_z + vz * t - 0.5 * g * t * t + l0 * oz / math.hypot(ox, oz) - floor
+
+    fa = f(t_a)
+    if fa <= 0.0:
+        return t_a  # no clearance at the apex: touchdown is imminent
+    lo, hi = t_a, t_a + math.sqrt(2.0 * fa / g) + 1e-6
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        if f(mid) > 0.0:
+            lo = mid
+        else:
+            hi = mid
+    return hi
+
+
+class Quintic:
+    """Quintic polynomial with given position, velocity and acceleration at both ends."""
+
+    def __init__(self, p0, v0, a0, p1, v1, a1, T):
+        self.T = T
+        T2, T3 = T * T, T * T * T
+        self.c = [p0, v0, 0.5 * a0]
+        h = p1 - p0 - v0 * T - 0.5 * a0 * T2
+        dv = v1 - v0 - a0 * T
+        da = a1 - a0
+        self.c.append((10 * h - 4 * dv * T + 0.5 * da * T2) / T3)
+        self.c.append((-15 * h + 7 * dv * T - da * T2) / (T3 * T))
+        self.c.append((6 * h - 3 * dv * T + 0.5 * da * T2) / (T3 * T2))
+
+    def __call__(self, t):
+        t = min(max(t, 0.0), self.T)
+        c = self.c
+        p = c[0] + t * (c[1] + t * (c[2] + t * (c[3] + t * (c[4] + t * c[5]))))
+        v = c[1] + t * (2 * c[2] + t * (3 * c[3] + t * (4 * c[4] + t * 5 * c[5])))
+        a = 2 * c[2] + t * (6 * c[3] + t * (12 * c[4] + t * 20 * c[5]))
+        return p, v, a
+
+
+def bump(u: float) -> tuple[float, float, float]:
+    """b(u) = 64·u³(1 − u)³ on [0, 1] (peak 1 at u = ½, zero slope and curvature at the ends);
+    returns b, db/du, d²b/du²."""
+    if u <= 0.0 or u >= 1.0:
+        return 0.0, 0.0, 0.0
+    w = 1.0 - u
+    b = 64.0 * u ** 3 * w ** 3
+    db = 64.0 * (3 * u * u * w ** 3 - 3 * u ** 3 * w * w)
+    d2b = 64.0 * (6 * u * w ** 3 - 18 * u * u * w * w + 6 * u ** 3 * w)
+    return b, db, d2b
+
+
+class AnchorController:
+    """The anchoring controller (see the module docstring). One instance per robot."""
+
+    def __init__(self, mode: str = "impedance", model: RobotModel | None = None,
+                 gains: Gains | None = None):
+        if mode not in ("impedance", "force"):
+            raise ValueError("mode must be 'impedance' or 'force'")
+        self.mode = mode
+        self.model = model or RobotModel()
+        self.g = gains or Gains()
+        self.phase = FLIGHT
+        self.latched: StrideParams | None = None
+        self.floor = 0.0            # floor height estimate (foot contact at the last touchdown)
+        self.t_touchdown = -1.0
+        self.t_liftoff = -1.0
+        self.plan = None            # flight plan (see _plan_swing)
+        self.pitch_lean = 0.0       # stance pitch reference lean [rad]
+        self.last_force = 0.0
+        self.events: list[tuple[float, str]] = []
+
+    # ------------------------------------------------------------------ public interface
+    def reset(self, state: RobotState, params: StrideParams, floor: float = 0.0):
+        """Start in flight (e.g. released at an apex) with the leg held on the VBLA target."""
+        self.phase = FLIGHT
+        self.floor = floor
+        self.t_liftoff = state.t
+        self._plan_swing(state, params, hold_only=True)
+
+    def step(self, s: RobotState, params: StrideParams,
+             ref: ForceReference | None = None) -> tuple[float, float]:
+        """One control tick: returns (leg force [N], + pushing; hip torque [N·m] on the leg)."""
+        g = self.g
+        if self.phase == FLIGHT:
+            if s.foot_force > g.touchdown_force and s.t - self.t_liftoff > g.min_flight:
+                self._touchdown(s, params)
+        else:
+            if s.t - self.t_touchdown > g.min_stance and s.leg_s <= g.liftoff_s and s.leg_sd <= 0.0:
+                self._liftoff(s, params)
+        if self.phase == STANCE:
+            force = self._stance_force(s, ref)
+            torque = self._posture_torque(s)
+        else:
+            force, torque = self._swing(s, params)
+        m = self.model
+        force = min(max(force, -m.max_leg_force), m.max_leg_force)
+        torque = min(max(torque, -m.max_hip_torque), m.max_hip_torque)
+        self.last_force = force
+        return force, torque
+
+    # ------------------------------------------------------------------ events
+    def _touchdown(self, s: RobotState, params: StrideParams):
+        self.phase = STANCE
+        self.t_touchdown = s.t
+        # Latch the template parameters for the whole stance: the node may change δ at its own
+        # apex, which can fall inside the robot's stance; the robot's force must not jump.
+        self.latched = dataclasses.replace(params)
+        self.floor = s.foot_z - self.model.foot_radius
+        self.events.append((s.t, "touchdown"))
+
+    def _liftoff(self, s: RobotState, params: StrideParams):
+        self.phase = FLIGHT
+        self.t_liftoff = s.t
+        self.events.append((s.t, "liftoff"))
+        self._plan_swing(s, params)
+
+    # ------------------------------------------------------------------ stance
+    def _stance_force(self, s: RobotState, ref: ForceReference | None) -> float:
+        p = self.latched
+        if self.mode == "impedance" or ref is None:
+            x, xd = s.leg_s, s.leg_sd
+            x2 = x * x
+            f = p.stiffness * x + p.damping * (x2 * x2 / (p.amplitude * p.amplitude) - x2) * xd
+        else:
+            f = (ref.force + self.g.force_k_err * (s.leg_s - ref.compression)
+                 + self.g.force_c_err * (s.leg_sd - ref.compression_rate))
+        # A foot can only push on the ground.
+        return max(f, 0.0)
+
+    def _posture_torque(self, s: RobotState) -> float:
+        g = self.g
+        u = g.pitch_kp * (g.pitch_ref + self.pitch_lean - s.pitch) - g.pitch_kd * s.pitch_rate
+        return -u  # the hip torque acts on the leg; the torso gets −τ
+
+    # ------------------------------------------------------------------ flight
+    def _plan_swing(self, s: RobotState, params: StrideParams, hold_only: bool = False):
+        """Plan the swing for the flight that is coming, from the measured state."""
+        g, m = self.g, self.model
+        l0, mu, grav = params.leg_length, params.vbla_mu, params.gravity
+        t_fl = predict_touchdown(s.hip_z, s.com_vx, s.com_vz, self.floor, l0, mu, grav)
+        t_td = s.t + t_fl
+        phi_now = s.pitch + s.hip
+        phid_now = s.pitch_rate + s.hip_rate
+        if hold_only:
+            self.plan = dict(t0=s.t, t_arrive=s.t, t_td=t_td, angle=None, shorten=0.0)
+            return
+        hold = max(g.hold_fraction * t_fl, g.min_hold)
+        t_sw = max(t_fl - hold, g.min_swing)
+        t_arrive = s.t + t_sw
+        phi_end, phid_end = self._hold_target(s.com_vx, s.com_vz - grav * t_sw, mu, grav,
+                                              t_arrive, t_td)
+        angle = Quintic(phi_now, phid_now, 0.0, phi_end, phid_end, 0.0, t_sw)
+        # Leg shortening: enough for the foot to clear the floor by `clearance`·b(u) along the
+        # predicted hip path (ballistic) and the planned angle.
+        need = 0.0
+        for i in range(1, 20):
+            tau = t_sw * i / 20.0
+            b, _, _ = bump(i / 20.0)
+            zh = s.hip_z + s.com_vz * tau - 0.5 * grav * tau * tau
+            ph, _, _ = angle(tau)
+            c = math.cos(ph)
+            if c <= 1e-3:
+                continue
+            q_req = l0 - (zh - self.floor - m.foot_radius * 0 - g.clearance * b) / c
+            need = max(need, q_req / b)
+        shorten = min(max(need, g.min_shortening), g.max_shortening)
+        self.plan = dict(t0=s.t, t_arrive=t_arrive, t_td=t_td, angle=angle, shorten=shorten,
+                         t_sw=t_sw)
+        self.pitch_lean = 0.0
+
+    def _hold_target(self, vx, vz, mu, grav, t, t_td):
+        """Leg angle target in the hold: the live VBLA angle, ahead of it by ω_r·(t_td − t) so
+        that the leg retracts at ω_r and is on VBLA at the predicted touchdown."""
+        wr = self.g.retraction_rate
+        lead = max(t_td - t, 0.0)
+        phi = vbla_angle(vx, vz, mu, grav) - wr * lead
+        # VBLA's own rate (vz decreasing at g): dφ/dt = ∂φ/∂vz · (−g), by a difference.
+        dphi = (vbla_angle(vx, vz - grav * 1e-3, mu, grav) - vbla_angle(vx, vz, mu, grav)) / 1e-3
+        return phi, dphi + (wr if lead > 0.0 else 0.0)
+
+    def _swing(self, s: RobotState, params: StrideParams) -> tuple[float, float]:
+        g, m, p = self.g, self.model, self.plan
+        mu, grav = params.vbla_mu, params.gravity
+        t = s.t
+        phi = s.pitch + s.hip
+        phid = s.pitch_rate + s.hip_rate
+        if p["angle"] is not None and t < p["t_arrive"]:
+            phi_d, phid_d, phidd_d = p["angle"](t - p["t0"])
+            u = (t - p["t0"]) / p["t_sw"]
+            b, db, d2b = bump(u)
+            q_d = p["shorten"] * b
+            qd_d = p["shorten"] * db / p["t_sw"]
+            qdd_d = p["shorten"] * d2b / (p["t_sw"] ** 2)
+        else:
+            phi_d, phid_d = self._hold_target(s.com_vx, s.com_vz, mu, grav, t, p["t_td"])
+            phidd_d = 0.0
+            q_d = qd_d = qdd_d = 0.0
+        # Angle servo: computed torque on the leg inertia about the hip (in flight the leg's
+        # world angular acceleration is ≈ τ/J_leg; the torso takes the reaction), plus PD.
+        J = m.leg_inertia(s.leg_s)
+        w, z = g.swing_omega, g.swing_zeta
+        torque = J * (phidd_d + w * w * (phi_d - phi) + 2 * z * w * (phid_d - phid))
+        # Leg-length servo on the unsprung mass, with the centrifugal load of the swing.
+        mu_ax = m.unsprung_mass + m.unsprung_axial_extra
+        r = m.unsprung_com - s.leg_s
+        wl, zl = g.leg_omega, g.leg_zeta
+        qdd_cmd = qdd_d + wl * wl * (q_d - s.leg_s) + 2 * zl * wl * (qd_d - s.leg_sd)
+        force = -mu_ax * qdd_cmd - m.unsprung_mass * r * phid * phid
+        return force, torque
