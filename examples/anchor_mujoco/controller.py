@@ -119,13 +119,17 @@ class Gains:
     # Flight: swing servo on the leg's world angle (computed torque + PD), leg length servo.
     swing_omega: float = 45.0        # closed-loop bandwidth of the angle servo [rad/s]
     swing_zeta: float = 0.9
-    leg_omega: float = 70.0          # leg-length servo bandwidth [rad/s]
+    leg_omega: float = 150.0         # leg-length servo bandwidth [rad/s]
     leg_zeta: float = 1.0
-    hold_fraction: float = 0.25      # leg at ℓ0 and on target this share of the flight early
-    min_hold: float = 0.02           # [s]
-    min_swing: float = 0.05          # shortest planned swing [s]
+    hold_fraction: float = 0.2      # leg at ℓ0 and on target this share of the flight early
+    min_hold: float = 0.01           # [s]
+    min_swing: float = 0.04          # shortest planned swing [s]
     retraction_rate: float = 2.0     # backward leg rotation during the hold [rad/s]
     clearance: float = 0.04          # foot clearance at mid-swing [m]
+    retract_share: float = 0.35      # share of the swing spent shortening the leg
+    lift_rate: float = 1.0           # foot lift rate assumed by the angle safety [m/s]
+    clear_window: float = 0.25
+    final_window: float = 0.05       # within this angle of the target the leg goes to ℓ0 [rad]       # angle before the target where the clearance fades [rad]
     min_shortening: float = 0.06     # [m]
     max_shortening: float = 0.30     # [m]
     # Force mode: spring on the compression error.
@@ -220,6 +224,7 @@ class AnchorController:
         self.plan = None            # flight plan (see _plan_swing)
         self.pitch_lean = 0.0       # stance pitch reference lean [rad]
         self.last_force = 0.0
+        self.debug = (0.0, 0.0)     # last swing targets (φ_d, s_d), for logging
         self.events: list[tuple[float, str]] = []
 
     # ------------------------------------------------------------------ public interface
@@ -295,7 +300,7 @@ class AnchorController:
         phi_now = s.pitch + s.hip
         phid_now = s.pitch_rate + s.hip_rate
         if hold_only:
-            self.plan = dict(t0=s.t, t_arrive=s.t, t_td=t_td, angle=None, shorten=0.0)
+            self.plan = dict(t0=s.t, t_arrive=s.t, t_td=t_td, angle=None)
             return
         hold = max(g.hold_fraction * t_fl, g.min_hold)
         t_sw = max(t_fl - hold, g.min_swing)
@@ -303,22 +308,8 @@ class AnchorController:
         phi_end, phid_end = self._hold_target(s.com_vx, s.com_vz - grav * t_sw, mu, grav,
                                               t_arrive, t_td)
         angle = Quintic(phi_now, phid_now, 0.0, phi_end, phid_end, 0.0, t_sw)
-        # Leg shortening: enough for the foot to clear the floor by `clearance`·b(u) along the
-        # predicted hip path (ballistic) and the planned angle.
-        need = 0.0
-        for i in range(1, 20):
-            tau = t_sw * i / 20.0
-            b, _, _ = bump(i / 20.0)
-            zh = s.hip_z + s.com_vz * tau - 0.5 * grav * tau * tau
-            ph, _, _ = angle(tau)
-            c = math.cos(ph)
-            if c <= 1e-3:
-                continue
-            q_req = l0 - (zh - self.floor - m.foot_radius * 0 - g.clearance * b) / c
-            need = max(need, q_req / b)
-        shorten = min(max(need, g.min_shortening), g.max_shortening)
-        self.plan = dict(t0=s.t, t_arrive=t_arrive, t_td=t_td, angle=angle, shorten=shorten,
-                         t_sw=t_sw)
+        self.plan = dict(t0=s.t, t_arrive=t_arrive, t_td=t_td, angle=angle, t_sw=t_sw,
+                         phi_end=phi_end)
         self.pitch_lean = 0.0
 
     def _hold_target(self, vx, vz, mu, grav, t, t_td):
@@ -337,17 +328,47 @@ class AnchorController:
         t = s.t
         phi = s.pitch + s.hip
         phid = s.pitch_rate + s.hip_rate
-        if p["angle"] is not None and t < p["t_arrive"]:
+        in_swing = p["angle"] is not None and t < p["t_arrive"]
+        if in_swing:
             phi_d, phid_d, phidd_d = p["angle"](t - p["t0"])
-            u = (t - p["t0"]) / p["t_sw"]
-            b, db, d2b = bump(u)
-            q_d = p["shorten"] * b
-            qd_d = p["shorten"] * db / p["t_sw"]
-            qdd_d = p["shorten"] * d2b / (p["t_sw"] ** 2)
+            phi_tgt = p["phi_end"]
         else:
             phi_d, phid_d = self._hold_target(s.com_vx, s.com_vz, mu, grav, t, p["t_td"])
             phidd_d = 0.0
-            q_d = qd_d = qdd_d = 0.0
+            phi_tgt = phi_d
+        # Leg length from the foot clearance (not from the clock, so that the length and the
+        # angle cannot disagree when the flight is short or the swing lags): the leg is as long
+        # as it can be with the foot `clearance` above the floor, looking ahead to the vertical
+        # while the foot is still behind the hip (it has to pass under it). The clearance fades
+        # out over the last `clear_window` of angle before the target, where the leg reaches ℓ0.
+        # In the hold (and within `final_window` of the target) the leg is at ℓ0: if the body
+        # is already low the foot lands a little early rather than with a shortened leg.
+        l0 = params.leg_length
+        lag = phi - phi_tgt
+        q_d = qd_d = qdd_d = 0.0
+        if in_swing and lag > g.final_window:
+            hc = g.clearance * min(lag / g.clear_window, 1.0)
+            dhc = g.clearance / g.clear_window * phid if lag < g.clear_window else 0.0
+            phi_eff, dphi_eff = (0.0, 0.0) if phi > 0.0 else (phi, phid)
+            c = math.cos(phi_eff)
+            room = s.hip_z - self.floor - hc           # height available for the leg [m]
+            q_d = l0 - room / c
+            qd_d = -(s.com_vz - dhc) / c - room * math.sin(phi_eff) * dphi_eff / (c * c)
+            if q_d < 0.0:
+                q_d = qd_d = 0.0
+            q_d = min(q_d, g.max_shortening)
+        # Angle safety: while the foot is behind the hip, do not rotate it forward (down)
+        # into the floor: ℓ·cos φ ≤ z_hip − floor − h, with h growing from 0 at liftoff to half
+        # the clearance the length law keeps (the margin lets the angle go as soon as the
+        # length servo is near its target).
+        if phi_d < phi and phi > 0.0:
+            h = min(0.5 * g.clearance, g.lift_rate * (t - self.t_liftoff))
+            ell = l0 - s.leg_s
+            ratio = (s.hip_z - self.floor - h) / ell
+            if ratio < 1.0:
+                phi_min = math.acos(max(ratio, -1.0))
+                if phi_d < phi_min:
+                    phi_d, phid_d, phidd_d = phi_min, 0.0, 0.0
         # Angle servo: computed torque on the leg inertia about the hip (in flight the leg's
         # world angular acceleration is ≈ τ/J_leg; the torso takes the reaction), plus PD.
         J = m.leg_inertia(s.leg_s)
@@ -359,4 +380,5 @@ class AnchorController:
         wl, zl = g.leg_omega, g.leg_zeta
         qdd_cmd = qdd_d + wl * wl * (q_d - s.leg_s) + 2 * zl * wl * (qd_d - s.leg_sd)
         force = -mu_ax * qdd_cmd - m.unsprung_mass * r * phid * phid
+        self.debug = (phi_d, q_d)
         return force, torque

@@ -339,7 +339,7 @@ def run_trial(cfg: TrialConfig) -> dict:
             trace.append((t, com[0], com[2], state.com_vx, state.com_vz, state.pitch,
                           state.pitch + state.hip, state.leg_s, force, torque,
                           state.foot_force, tmpl.X[2], tmpl.force, 1.0 if ctrl.phase == "stance"
-                          else 0.0, delta))
+                          else 0.0, delta, ctrl.debug[0], ctrl.debug[1]))
         mujoco.mj_step(model, data)
 
         # ---- fall detection
