@@ -111,6 +111,7 @@ class Gains:
     min_flight: float = 0.02         # debounce: a stance cannot start sooner after liftoff [s]
     min_stance: float = 0.03         # debounce: a liftoff cannot come sooner after touchdown [s]
     liftoff_s: float = 0.0015        # s below which a stance may end (with ṡ ≤ 0) [m]
+    touchdown_s_tol: float = 9.0   # a touchdown shorter than ℓ0 by more restarts s there [m]
     # Stance posture: PD on torso pitch (torque on the torso), reference lean.
     pitch_kp: float = 1500.0         # [N·m/rad]
     pitch_kd: float = 120.0          # [N·m·s/rad]
@@ -121,17 +122,22 @@ class Gains:
     swing_zeta: float = 0.9
     leg_omega: float = 150.0         # leg-length servo bandwidth [rad/s]
     leg_zeta: float = 1.0
-    hold_fraction: float = 0.2      # leg at ℓ0 and on target this share of the flight early
-    min_hold: float = 0.01           # [s]
+    hold_fraction: float = 0.15     # leg at ℓ0 and on target this share of the flight early
+    min_hold: float = 0.015          # [s]
     min_swing: float = 0.04          # shortest planned swing [s]
+    swing_accel_share: float = 0.85  # planned peak swing acceleration / (τ_max/J)
+    min_reach: float = 0.6           # a truncated swing still gets this share of the VBLA angle
     retraction_rate: float = 2.0     # backward leg rotation during the hold [rad/s]
     clearance: float = 0.04          # foot clearance at mid-swing [m]
     retract_share: float = 0.35      # share of the swing spent shortening the leg
     lift_rate: float = 1.0           # foot lift rate assumed by the angle safety [m/s]
     clear_window: float = 0.25
-    final_window: float = 0.05       # within this angle of the target the leg goes to ℓ0 [rad]       # angle before the target where the clearance fades [rad]
+    final_window: float = 0.05       # within this angle of the target the leg goes to ℓ0 [rad]
+    swing_shortening: float = 0.30   # least shortening mid-swing (cuts the leg inertia) [m]
+    extend_rate: float = 8.0         # fastest planned extension to ℓ0 [m/s]
+    t_still: float = 0.012           # leg at ℓ0 and still this long before touchdown [s]       # angle before the target where the clearance fades [rad]
     min_shortening: float = 0.06     # [m]
-    max_shortening: float = 0.30     # [m]
+    max_shortening: float = 0.35     # [m]
     # Force mode: spring on the compression error.
     force_k_err: float = 2500.0      # k_e [N/m]
     force_c_err: float = 0.0         # [N·s/m]
@@ -220,6 +226,7 @@ class AnchorController:
         self.latched: StrideParams | None = None
         self.floor = 0.0            # floor height estimate (foot contact at the last touchdown)
         self.t_touchdown = -1.0
+        self.s_touchdown = 0.0      # leg compression at touchdown (0 unless it came down short)
         self.t_liftoff = -1.0
         self.plan = None            # flight plan (see _plan_swing)
         self.pitch_lean = 0.0       # stance pitch reference lean [rad]
@@ -243,7 +250,8 @@ class AnchorController:
             if s.foot_force > g.touchdown_force and s.t - self.t_liftoff > g.min_flight:
                 self._touchdown(s, params)
         else:
-            if s.t - self.t_touchdown > g.min_stance and s.leg_s <= g.liftoff_s and s.leg_sd <= 0.0:
+            if (s.t - self.t_touchdown > g.min_stance and s.leg_s - self.s_touchdown <= g.liftoff_s
+                    and s.leg_sd <= 0.0):
                 self._liftoff(s, params)
         if self.phase == STANCE:
             force = self._stance_force(s, ref)
@@ -264,6 +272,11 @@ class AnchorController:
         # apex, which can fall inside the robot's stance; the robot's force must not jump.
         self.latched = dataclasses.replace(params)
         self.floor = s.foot_z - self.model.foot_radius
+        # A foot that meets the floor with the leg shortened (a flight too short for the swing)
+        # starts the stance from that length: the template's leg always touches down at its
+        # rest length, so the stance's virtual rest length is the touchdown length and the force
+        # starts at zero (no jump, and no free energy from a pre-loaded virtual spring).
+        self.s_touchdown = max(s.leg_s, 0.0) if s.leg_s > self.g.touchdown_s_tol else 0.0
         self.events.append((s.t, "touchdown"))
 
     def _liftoff(self, s: RobotState, params: StrideParams):
@@ -276,11 +289,11 @@ class AnchorController:
     def _stance_force(self, s: RobotState, ref: ForceReference | None) -> float:
         p = self.latched
         if self.mode == "impedance" or ref is None:
-            x, xd = s.leg_s, s.leg_sd
+            x, xd = s.leg_s - self.s_touchdown, s.leg_sd
             x2 = x * x
             f = p.stiffness * x + p.damping * (x2 * x2 / (p.amplitude * p.amplitude) - x2) * xd
         else:
-            f = (ref.force + self.g.force_k_err * (s.leg_s - ref.compression)
+            f = (ref.force + self.g.force_k_err * (s.leg_s - self.s_touchdown - ref.compression)
                  + self.g.force_c_err * (s.leg_sd - ref.compression_rate))
         # A foot can only push on the ground.
         return max(f, 0.0)
@@ -308,8 +321,25 @@ class AnchorController:
         phi_end, phid_end = self._hold_target(s.com_vx, s.com_vz - grav * t_sw, mu, grav,
                                               t_arrive, t_td)
         angle = Quintic(phi_now, phid_now, 0.0, phi_end, phid_end, 0.0, t_sw)
+        # A flight too short for the full swing within the hip torque: aim at the angle that is
+        # reachable (a steeper touchdown) rather than land mid-swing with the foot moving
+        # forward. Peak acceleration of the quintic vs `swing_accel_share` of τ_max/J.
+        a_max = g.swing_accel_share * m.max_hip_torque / m.leg_inertia(g.swing_shortening)
+        lam = 1.0
+        # ... but at least `min_reach` of the way to the VBLA angle in front of the hip.
+        lam_min = ((g.min_reach * phi_end - phi_now) / (phi_end - phi_now)
+                   if phi_end < 0.0 and phi_end != phi_now else 1.0)
+        for _ in range(12):
+            peak = max(abs(angle(t_sw * i / 16.0)[2]) for i in range(17))
+            if peak <= a_max or lam * 0.9 < lam_min:
+                break
+            lam *= 0.9
+            phi_end_r = phi_now + lam * (phi_end - phi_now)
+            angle = Quintic(phi_now, phid_now, 0.0, phi_end_r, 0.0, 0.0, t_sw)
+        if lam < 1.0:
+            phi_end, phid_end = phi_end_r, 0.0
         self.plan = dict(t0=s.t, t_arrive=t_arrive, t_td=t_td, angle=angle, t_sw=t_sw,
-                         phi_end=phi_end)
+                         phi_end=phi_end, reach=lam)
         self.pitch_lean = 0.0
 
     def _hold_target(self, vx, vz, mu, grav, t, t_td):
@@ -334,29 +364,42 @@ class AnchorController:
             phi_tgt = p["phi_end"]
         else:
             phi_d, phid_d = self._hold_target(s.com_vx, s.com_vz, mu, grav, t, p["t_td"])
+            if p.get("reach", 1.0) < 1.0 and phi_d < p["phi_end"]:
+                phi_d, phid_d = p["phi_end"], 0.0   # truncated swing: hold where it arrived
             phidd_d = 0.0
             phi_tgt = phi_d
-        # Leg length from the foot clearance (not from the clock, so that the length and the
-        # angle cannot disagree when the flight is short or the swing lags): the leg is as long
-        # as it can be with the foot `clearance` above the floor, looking ahead to the vertical
-        # while the foot is still behind the hip (it has to pass under it). The clearance fades
-        # out over the last `clear_window` of angle before the target, where the leg reaches ℓ0.
-        # In the hold (and within `final_window` of the target) the leg is at ℓ0: if the body
-        # is already low the foot lands a little early rather than with a shortened leg.
+        # Leg length = the longer of two shortenings:
+        # (i) inertia: `swing_shortening` while swinging (cuts the leg's inertia about the hip,
+        #     a faster swing for the same torque; the extension at the end also brakes the swing
+        #     through J̇·φ̇). It is capped by a ramp at `extend_rate` that ends `t_still` before
+        #     the predicted touchdown, so that a swing on time lands at ℓ0 with the leg still.
+        # (ii) clearance: the foot stays `clearance` above the floor at the actual hip height and
+        #     leg angle (not the clock: length and angle cannot disagree when the swing lags),
+        #     looking ahead to the vertical while the foot is still behind the hip (it has to pass
+        #     under it). The clearance fades to 0 over the last `clear_window` of angle before
+        #     the target. Never overridden: if the flight is too short for the swing, the foot
+        #     reaches the floor with the leg shortened where the angle is, instead of being
+        #     thrown into it; the stance then starts from that length (see _touchdown).
         l0 = params.leg_length
         lag = phi - phi_tgt
-        q_d = qd_d = qdd_d = 0.0
+        hc = g.clearance * min(max(lag / g.clear_window, 0.0), 1.0)
+        dhc = g.clearance / g.clear_window * phid if 0.0 < lag < g.clear_window else 0.0
+        phi_eff, dphi_eff = (0.0, 0.0) if phi > 0.0 else (phi, phid)
+        c = math.cos(phi_eff)
+        room = s.hip_z - self.floor - hc               # height available for the leg [m]
+        q_cl = l0 - room / c
+        qd_cl = -(s.com_vz - dhc) / c - room * math.sin(phi_eff) * dphi_eff / (c * c)
+        if q_cl < 0.0:
+            q_cl = qd_cl = 0.0
+        q_sw, qd_sw = 0.0, 0.0
         if in_swing and lag > g.final_window:
-            hc = g.clearance * min(lag / g.clear_window, 1.0)
-            dhc = g.clearance / g.clear_window * phid if lag < g.clear_window else 0.0
-            phi_eff, dphi_eff = (0.0, 0.0) if phi > 0.0 else (phi, phid)
-            c = math.cos(phi_eff)
-            room = s.hip_z - self.floor - hc           # height available for the leg [m]
-            q_d = l0 - room / c
-            qd_d = -(s.com_vz - dhc) / c - room * math.sin(phi_eff) * dphi_eff / (c * c)
-            if q_d < 0.0:
-                q_d = qd_d = 0.0
-            q_d = min(q_d, g.max_shortening)
+            q_sw = g.swing_shortening
+            q_cap = g.extend_rate * max(p["t_td"] - g.t_still - t, 0.0)
+            if q_sw > q_cap:
+                q_sw, qd_sw = q_cap, (-g.extend_rate if q_cap > 0.0 else 0.0)
+        q_d, qd_d, qdd_d = (q_sw, qd_sw, 0.0) if q_sw >= q_cl else (q_cl, qd_cl, 0.0)
+        if q_d > g.max_shortening:
+            q_d, qd_d = g.max_shortening, 0.0
         # Angle safety: while the foot is behind the hip, do not rotate it forward (down)
         # into the floor: ℓ·cos φ ≤ z_hip − floor − h, with h growing from 0 at liftoff to half
         # the clearance the length law keeps (the margin lets the angle go as soon as the
@@ -373,7 +416,11 @@ class AnchorController:
         # world angular acceleration is ≈ τ/J_leg; the torso takes the reaction), plus PD.
         J = m.leg_inertia(s.leg_s)
         w, z = g.swing_omega, g.swing_zeta
-        torque = J * (phidd_d + w * w * (phi_d - phi) + 2 * z * w * (phid_d - phid))
+        # d(J·φ̇)/dt = τ: the J̇·φ̇ term (J̇ = −2·m_u·r·ṡ) is the Coriolis load of the length change.
+        r_u = m.unsprung_com - s.leg_s
+        J_dot = -2.0 * m.unsprung_mass * r_u * s.leg_sd
+        torque = (J * (phidd_d + w * w * (phi_d - phi) + 2 * z * w * (phid_d - phid))
+                  + J_dot * phid)
         # Leg-length servo on the unsprung mass, with the centrifugal load of the swing.
         mu_ax = m.unsprung_mass + m.unsprung_axial_extra
         r = m.unsprung_com - s.leg_s

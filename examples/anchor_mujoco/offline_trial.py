@@ -293,7 +293,7 @@ def run_trial(cfg: TrialConfig) -> dict:
                            contact_time=(cur["lo"] - cur["td"]) if cur["lo"] and cur["td"]
                            else None,
                            peak_leg_force=cur["peak"], pitch_max_deg=math.degrees(cur["pitch"]),
-                           delta=delta, integral=integ,
+                           delta=delta, integral=integ, touchdown=cur.get("td_state"),
                            template=dict(contact_time=(cur["tmpl_lo"] - cur["tmpl_td"])
                                          if cur["tmpl_lo"] and cur["tmpl_td"] else None,
                                          peak_leg_force=cur["tmpl_peak"],
@@ -324,6 +324,11 @@ def run_trial(cfg: TrialConfig) -> dict:
         if ctrl.phase != phase_prev:
             if ctrl.phase == "stance":
                 cur["td"] = t
+                cur["td_state"] = dict(s=state.leg_s, sd=state.leg_sd,
+                                       phi=state.pitch + state.hip,
+                                       phi_vbla=vbla_angle(state.com_vx, state.com_vz, cfg.mu,
+                                                           base.gravity),
+                                       pitch=state.pitch)
             else:
                 cur["lo"] = t
             phase_prev = ctrl.phase
@@ -368,6 +373,32 @@ def run_trial(cfg: TrialConfig) -> dict:
                 strides=strides, trace=trace if cfg.trace else None)
 
 
+def segment_metrics(res: dict, band: float = 0.02) -> list[dict]:
+    """Per command segment: strides until the apex speed is (and stays) within `band` of the
+    command, RMS relative error over the last 10 strides, mean of the last 10 strides."""
+    strides = res["strides"]
+    segs = []
+    cmds = [(0.0, None)] + [tuple(c) for c in res["config"]["cmd_vel"]]
+    bounds = [c[0] for c in cmds[1:]] + [math.inf]
+    for (t0, _), t1 in zip(cmds, bounds):
+        seg = [s for s in strides if t0 <= s["t_apex"] < t1]
+        if not seg:
+            continue
+        vc = seg[-1]["commanded_speed"]
+        err = [(s["apex_speed"] - vc) / vc for s in seg]
+        settle = None
+        for i in range(len(err)):
+            if all(abs(e) <= band for e in err[i:]):
+                settle = i + 1
+                break
+        last = err[-10:]
+        segs.append(dict(t_start=t0, commanded=vc, strides=len(seg), settle_strides=settle,
+                         rms_last10=math.sqrt(sum(e * e for e in last) / len(last)),
+                         mean_speed_last10=sum(s["apex_speed"] for s in seg[-10:]) / len(last),
+                         max_pitch_deg=max(s["pitch_max_deg"] for s in seg)))
+    return segs
+
+
 def parse_pairs(items, name):
     out = []
     for it in items or []:
@@ -402,17 +433,22 @@ def main(argv=None):
                       steps=parse_pairs(a.step, "step"), eps=a.eps, mu=a.mu, k_i=a.k_i,
                       v0=a.v0, use_cli=not a.no_cli, trace=a.trace)
     res = run_trial(cfg)
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump(res, f, indent=1)
     s = res["strides"]
     print(f"fell={res['fell']} ({res['fall_reason']} at {res['fall_time']}) strides={len(s)} "
           f"sim={res['sim_seconds']:.1f}s wall={res['wall_seconds']:.1f}s "
           f"({res['ms_wall_per_sim_second']:.0f} ms per sim s)")
-    for r in s[:5] + s[-5:]:
+    for sg in segment_metrics(res):
+        print(f"  segment t>={sg['t_start']:.0f}s v_c={sg['commanded']}: {sg['strides']} strides, "
+              f"within 2 % after {sg['settle_strides']}, RMS(last 10) = "
+              f"{100 * sg['rms_last10']:.2f} %, mean {sg['mean_speed_last10']:.3f} m/s, "
+              f"max pitch {sg['max_pitch_deg']:.1f} deg")
+    for r in s[:3] + s[-3:]:
         print(f"  t={r['t_apex']:7.3f} v={r['apex_speed']:.3f} h={r['apex_height']:.3f} "
               f"T={r['period']:.3f} tc={r['contact_time']} F={r['peak_leg_force']:.0f} "
               f"pitch={r['pitch_max_deg']:.1f} delta={r['delta']:.4f}")
-    if a.json:
-        with open(a.json, "w") as f:
-            json.dump(res, f, indent=1)
 
 
 if __name__ == "__main__":
