@@ -117,27 +117,24 @@ class Gains:
     pitch_kd: float = 120.0          # [N·m·s/rad]
     pitch_ref: float = 0.0           # constant part of the stance pitch reference [rad]
     pitch_lean_gain: float = 0.5     # fraction of the predicted flight pitch change leaned back
-    # Flight: swing servo on the leg's world angle (computed torque + PD), leg length servo.
-    swing_omega: float = 45.0        # closed-loop bandwidth of the angle servo [rad/s]
-    swing_zeta: float = 0.9
+    # Flight: minimum-time swing servo on the leg's world angle, leg-length servo.
+    control_period: float = 0.0005   # tick of the controller [s] (rate limits)
+    swing_brake_share: float = 0.7   # braking acceleration / (τ_max/J) of the swing
+    swing_kp: float = 40.0           # rate reference per angle error near the target [1/s]
+    swing_kv: float = 120.0          # rate-error gain of the computed torque [1/s]
+    retraction_rate: float = 2.0     # backward leg rotation into the touchdown [rad/s]
+    retraction_time: float = 0.04    # over the last ... before the predicted touchdown [s]
+    replan_period: float = 0.005     # touchdown prediction refresh in flight [s]
     leg_omega: float = 150.0         # leg-length servo bandwidth [rad/s]
     leg_zeta: float = 1.0
-    hold_fraction: float = 0.15     # leg at ℓ0 and on target this share of the flight early
-    min_hold: float = 0.015          # [s]
-    min_swing: float = 0.04          # shortest planned swing [s]
-    swing_accel_share: float = 0.85  # planned peak swing acceleration / (τ_max/J)
-    min_reach: float = 0.6           # a truncated swing still gets this share of the VBLA angle
-    retraction_rate: float = 2.0     # backward leg rotation during the hold [rad/s]
-    clearance: float = 0.04          # foot clearance at mid-swing [m]
-    retract_share: float = 0.35      # share of the swing spent shortening the leg
-    lift_rate: float = 1.0           # foot lift rate assumed by the angle safety [m/s]
-    clear_window: float = 0.25
+    clearance: float = 0.04          # foot clearance while swinging [m]
+    clear_window: float = 0.25       # the clearance fades over this angle before the target
     final_window: float = 0.05       # within this angle of the target the leg goes to ℓ0 [rad]
-    swing_shortening: float = 0.30   # least shortening mid-swing (cuts the leg inertia) [m]
-    extend_rate: float = 8.0         # fastest planned extension to ℓ0 [m/s]
-    t_still: float = 0.012           # leg at ℓ0 and still this long before touchdown [s]       # angle before the target where the clearance fades [rad]
-    min_shortening: float = 0.06     # [m]
+    swing_shortening: float = 0.30   # leg shortening while swinging (cuts the inertia) [m]
     max_shortening: float = 0.35     # [m]
+    extend_rate: float = 8.0         # fastest extension to ℓ0 [m/s]
+    t_still: float = 0.012           # leg at ℓ0 and still this long before touchdown [s]
+    lift_rate: float = 1.0           # foot lift rate assumed by the angle safety [m/s]
     # Force mode: spring on the compression error.
     force_k_err: float = 2500.0      # k_e [N/m]
     force_c_err: float = 0.0         # [N·s/m]
@@ -175,41 +172,6 @@ def predict_touchdown(hip_z: float, vx: float, vz: float, floor: float, l0: floa
         else:
             hi = mid
     return hi
-
-
-class Quintic:
-    """Quintic polynomial with given position, velocity and acceleration at both ends."""
-
-    def __init__(self, p0, v0, a0, p1, v1, a1, T):
-        self.T = T
-        T2, T3 = T * T, T * T * T
-        self.c = [p0, v0, 0.5 * a0]
-        h = p1 - p0 - v0 * T - 0.5 * a0 * T2
-        dv = v1 - v0 - a0 * T
-        da = a1 - a0
-        self.c.append((10 * h - 4 * dv * T + 0.5 * da * T2) / T3)
-        self.c.append((-15 * h + 7 * dv * T - da * T2) / (T3 * T))
-        self.c.append((6 * h - 3 * dv * T + 0.5 * da * T2) / (T3 * T2))
-
-    def __call__(self, t):
-        t = min(max(t, 0.0), self.T)
-        c = self.c
-        p = c[0] + t * (c[1] + t * (c[2] + t * (c[3] + t * (c[4] + t * c[5]))))
-        v = c[1] + t * (2 * c[2] + t * (3 * c[3] + t * (4 * c[4] + t * 5 * c[5])))
-        a = 2 * c[2] + t * (6 * c[3] + t * (12 * c[4] + t * 20 * c[5]))
-        return p, v, a
-
-
-def bump(u: float) -> tuple[float, float, float]:
-    """b(u) = 64·u³(1 − u)³ on [0, 1] (peak 1 at u = ½, zero slope and curvature at the ends);
-    returns b, db/du, d²b/du²."""
-    if u <= 0.0 or u >= 1.0:
-        return 0.0, 0.0, 0.0
-    w = 1.0 - u
-    b = 64.0 * u ** 3 * w ** 3
-    db = 64.0 * (3 * u * u * w ** 3 - 3 * u ** 3 * w * w)
-    d2b = 64.0 * (6 * u * w ** 3 - 18 * u * u * w * w + 6 * u ** 3 * w)
-    return b, db, d2b
 
 
 class AnchorController:
@@ -305,127 +267,81 @@ class AnchorController:
 
     # ------------------------------------------------------------------ flight
     def _plan_swing(self, s: RobotState, params: StrideParams, hold_only: bool = False):
-        """Plan the swing for the flight that is coming, from the measured state."""
-        g, m = self.g, self.model
-        l0, mu, grav = params.leg_length, params.vbla_mu, params.gravity
-        t_fl = predict_touchdown(s.hip_z, s.com_vx, s.com_vz, self.floor, l0, mu, grav)
-        t_td = s.t + t_fl
-        phi_now = s.pitch + s.hip
-        phid_now = s.pitch_rate + s.hip_rate
-        if hold_only:
-            self.plan = dict(t0=s.t, t_arrive=s.t, t_td=t_td, angle=None)
-            return
-        hold = max(g.hold_fraction * t_fl, g.min_hold)
-        t_sw = max(t_fl - hold, g.min_swing)
-        t_arrive = s.t + t_sw
-        phi_end, phid_end = self._hold_target(s.com_vx, s.com_vz - grav * t_sw, mu, grav,
-                                              t_arrive, t_td)
-        angle = Quintic(phi_now, phid_now, 0.0, phi_end, phid_end, 0.0, t_sw)
-        # A flight too short for the full swing within the hip torque: aim at the angle that is
-        # reachable (a steeper touchdown) rather than land mid-swing with the foot moving
-        # forward. Peak acceleration of the quintic vs `swing_accel_share` of τ_max/J.
-        a_max = g.swing_accel_share * m.max_hip_torque / m.leg_inertia(g.swing_shortening)
-        lam = 1.0
-        # ... but at least `min_reach` of the way to the VBLA angle in front of the hip.
-        lam_min = ((g.min_reach * phi_end - phi_now) / (phi_end - phi_now)
-                   if phi_end < 0.0 and phi_end != phi_now else 1.0)
-        for _ in range(12):
-            peak = max(abs(angle(t_sw * i / 16.0)[2]) for i in range(17))
-            if peak <= a_max or lam * 0.9 < lam_min:
-                break
-            lam *= 0.9
-            phi_end_r = phi_now + lam * (phi_end - phi_now)
-            angle = Quintic(phi_now, phid_now, 0.0, phi_end_r, 0.0, 0.0, t_sw)
-        if lam < 1.0:
-            phi_end, phid_end = phi_end_r, 0.0
-        self.plan = dict(t0=s.t, t_arrive=t_arrive, t_td=t_td, angle=angle, t_sw=t_sw,
-                         phi_end=phi_end, reach=lam)
-        self.pitch_lean = 0.0
-
-    def _hold_target(self, vx, vz, mu, grav, t, t_td):
-        """Leg angle target in the hold: the live VBLA angle, ahead of it by ω_r·(t_td − t) so
-        that the leg retracts at ω_r and is on VBLA at the predicted touchdown."""
-        wr = self.g.retraction_rate
-        lead = max(t_td - t, 0.0)
-        phi = vbla_angle(vx, vz, mu, grav) - wr * lead
-        # VBLA's own rate (vz decreasing at g): dφ/dt = ∂φ/∂vz · (−g), by a difference.
-        dphi = (vbla_angle(vx, vz - grav * 1e-3, mu, grav) - vbla_angle(vx, vz, mu, grav)) / 1e-3
-        return phi, dphi + (wr if lead > 0.0 else 0.0)
+        """Predict the flight that is coming from the measured state (the template's touchdown
+        rule applied to the robot's own CoM state and floor estimate)."""
+        t_fl = predict_touchdown(s.hip_z, s.com_vx, s.com_vz, self.floor, params.leg_length,
+                                 params.vbla_mu, params.gravity)
+        self.plan = dict(t_td=s.t + t_fl, t_pred=s.t, q_cmd=max(s.leg_s, 0.0))
 
     def _swing(self, s: RobotState, params: StrideParams) -> tuple[float, float]:
+        """Flight: minimum-time swing to the VBLA angle, leg shortened while swinging."""
         g, m, p = self.g, self.model, self.plan
-        mu, grav = params.vbla_mu, params.gravity
+        mu, grav, l0 = params.vbla_mu, params.gravity, params.leg_length
         t = s.t
         phi = s.pitch + s.hip
         phid = s.pitch_rate + s.hip_rate
-        in_swing = p["angle"] is not None and t < p["t_arrive"]
-        if in_swing:
-            phi_d, phid_d, phidd_d = p["angle"](t - p["t0"])
-            phi_tgt = p["phi_end"]
-        else:
-            phi_d, phid_d = self._hold_target(s.com_vx, s.com_vz, mu, grav, t, p["t_td"])
-            if p.get("reach", 1.0) < 1.0 and phi_d < p["phi_end"]:
-                phi_d, phid_d = p["phi_end"], 0.0   # truncated swing: hold where it arrived
-            phidd_d = 0.0
-            phi_tgt = phi_d
-        # Leg length = the longer of two shortenings:
-        # (i) inertia: `swing_shortening` while swinging (cuts the leg's inertia about the hip,
-        #     a faster swing for the same torque; the extension at the end also brakes the swing
-        #     through J̇·φ̇). It is capped by a ramp at `extend_rate` that ends `t_still` before
-        #     the predicted touchdown, so that a swing on time lands at ℓ0 with the leg still.
-        # (ii) clearance: the foot stays `clearance` above the floor at the actual hip height and
-        #     leg angle (not the clock: length and angle cannot disagree when the swing lags),
-        #     looking ahead to the vertical while the foot is still behind the hip (it has to pass
-        #     under it). The clearance fades to 0 over the last `clear_window` of angle before
-        #     the target. Never overridden: if the flight is too short for the swing, the foot
-        #     reaches the floor with the leg shortened where the angle is, instead of being
-        #     thrown into it; the stance then starts from that length (see _touchdown).
-        l0 = params.leg_length
-        lag = phi - phi_tgt
-        hc = g.clearance * min(max(lag / g.clear_window, 0.0), 1.0)
-        dhc = g.clearance / g.clear_window * phid if 0.0 < lag < g.clear_window else 0.0
-        phi_eff, dphi_eff = (0.0, 0.0) if phi > 0.0 else (phi, phid)
-        c = math.cos(phi_eff)
-        room = s.hip_z - self.floor - hc               # height available for the leg [m]
-        q_cl = l0 - room / c
-        qd_cl = -(s.com_vz - dhc) / c - room * math.sin(phi_eff) * dphi_eff / (c * c)
-        if q_cl < 0.0:
-            q_cl = qd_cl = 0.0
-        q_sw, qd_sw = 0.0, 0.0
-        if in_swing and lag > g.final_window:
-            q_sw = g.swing_shortening
-            q_cap = g.extend_rate * max(p["t_td"] - g.t_still - t, 0.0)
-            if q_sw > q_cap:
-                q_sw, qd_sw = q_cap, (-g.extend_rate if q_cap > 0.0 else 0.0)
-        q_d, qd_d, qdd_d = (q_sw, qd_sw, 0.0) if q_sw >= q_cl else (q_cl, qd_cl, 0.0)
-        if q_d > g.max_shortening:
-            q_d, qd_d = g.max_shortening, 0.0
-        # Angle safety: while the foot is behind the hip, do not rotate it forward (down)
-        # into the floor: ℓ·cos φ ≤ z_hip − floor − h, with h growing from 0 at liftoff to half
-        # the clearance the length law keeps (the margin lets the angle go as soon as the
-        # length servo is near its target).
-        if phi_d < phi and phi > 0.0:
+        # Refresh the touchdown prediction now and then (a push changes the velocity).
+        if t - p["t_pred"] >= g.replan_period:
+            t_fl = predict_touchdown(s.hip_z, s.com_vx, s.com_vz, self.floor, l0, mu, grav)
+            p["t_td"], p["t_pred"] = t + t_fl, t
+        to_td = p["t_td"] - t
+        # Target: the VBLA angle, eq. (13), of the velocity predicted at touchdown, and ahead of
+        # it by ω_r·(time to touchdown) in the last `retraction_time`, so that the leg retracts
+        # (rotates backwards) at ω_r into the touchdown: the foot meets the floor moving back,
+        # which cuts the impact loss ½·m_u·v_foot².
+        lead = min(max(to_td, 0.0), g.retraction_time)
+        phi_T = vbla_angle(s.com_vx, s.com_vz - grav * max(to_td, 0.0), mu, grav)
+        phi_T -= g.retraction_rate * lead
+        phid_T = g.retraction_rate if 0.0 < to_td < g.retraction_time else 0.0
+        # Angle servo, minimum time under the torque limit: the rate reference brakes on the
+        # stopping curve √(2·a_b·|e|) (a_b a share of τ_max/J) and becomes proportional near the
+        # target; computed torque J·k_v·(rate error) + J̇·φ̇ (d(J·φ̇)/dt = τ in flight, the torso
+        # takes the reaction −τ, so the swing speed does not change the net pitch change).
+        J = m.leg_inertia(s.leg_s)
+        e = phi - phi_T
+        a_b = g.swing_brake_share * m.max_hip_torque / m.leg_inertia(g.swing_shortening)
+        v_ref = phid_T - math.copysign(min(math.sqrt(2.0 * a_b * abs(e)), g.swing_kp * abs(e)), e)
+        # Angle safety: a foot behind the hip is not rotated forward (down) into the floor while
+        # the leg is still too long to pass: ℓ·cos φ ≤ z_hip − floor − h, h growing from 0 at
+        # liftoff (the leg retracts first, at the length servo's speed).
+        if phi > 0.0 and v_ref < 0.0:
             h = min(0.5 * g.clearance, g.lift_rate * (t - self.t_liftoff))
-            ell = l0 - s.leg_s
-            ratio = (s.hip_z - self.floor - h) / ell
+            ratio = (s.hip_z - self.floor - h) / (l0 - s.leg_s)
             if ratio < 1.0:
                 phi_min = math.acos(max(ratio, -1.0))
-                if phi_d < phi_min:
-                    phi_d, phid_d, phidd_d = phi_min, 0.0, 0.0
-        # Angle servo: computed torque on the leg inertia about the hip (in flight the leg's
-        # world angular acceleration is ≈ τ/J_leg; the torso takes the reaction), plus PD.
-        J = m.leg_inertia(s.leg_s)
-        w, z = g.swing_omega, g.swing_zeta
-        # d(J·φ̇)/dt = τ: the J̇·φ̇ term (J̇ = −2·m_u·r·ṡ) is the Coriolis load of the length change.
+                v_ref = max(v_ref, g.swing_kp * (phi_min - phi))
         r_u = m.unsprung_com - s.leg_s
         J_dot = -2.0 * m.unsprung_mass * r_u * s.leg_sd
-        torque = (J * (phidd_d + w * w * (phi_d - phi) + 2 * z * w * (phid_d - phid))
-                  + J_dot * phid)
+        torque = J * g.swing_kv * (v_ref - phid) + J_dot * phid
+        # Leg length = the longer of two shortenings:
+        # (i) inertia: `swing_shortening` while the angle is more than `final_window` from the
+        #     target (cuts the leg's inertia about the hip: a faster swing for the same torque;
+        #     the extension at the end also brakes the swing through J̇·φ̇), capped by a ramp at
+        #     `extend_rate` ending `t_still` before the predicted touchdown, so that the leg is
+        #     at ℓ0 and still before touchdown even if the swing is late;
+        # (ii) clearance: the foot stays `clearance` above the floor at the actual hip height and
+        #     leg angle (tied to the actual angle, not the clock, so that length and angle cannot
+        #     disagree when the swing lags), looking ahead to the vertical while the foot is
+        #     still behind the hip (it has to pass under it); the clearance fades to 0 over the
+        #     last `clear_window` of angle. Never overridden: if the flight is too short for the
+        #     swing, the foot comes down where the angle is instead of being thrown at the floor.
+        # Extension is rate-limited to `extend_rate`; retraction is immediate.
+        lag = e
+        hc = g.clearance * min(max(lag / g.clear_window, 0.0), 1.0)
+        phi_eff = 0.0 if phi > 0.0 else phi
+        room = s.hip_z - self.floor - hc               # height available for the leg [m]
+        q_cl = max(l0 - room / math.cos(phi_eff), 0.0)
+        q_sw = 0.0
+        if lag > g.final_window:
+            q_sw = min(g.swing_shortening, g.extend_rate * max(to_td - g.t_still, 0.0))
+        q_target = min(max(q_sw, q_cl), g.max_shortening)
+        q_cmd = max(q_target, p["q_cmd"] - g.extend_rate * g.control_period)
+        qd_cmd = (q_cmd - p["q_cmd"]) / g.control_period if q_cmd < p["q_cmd"] else 0.0
+        p["q_cmd"] = q_cmd
         # Leg-length servo on the unsprung mass, with the centrifugal load of the swing.
         mu_ax = m.unsprung_mass + m.unsprung_axial_extra
-        r = m.unsprung_com - s.leg_s
         wl, zl = g.leg_omega, g.leg_zeta
-        qdd_cmd = qdd_d + wl * wl * (q_d - s.leg_s) + 2 * zl * wl * (qd_d - s.leg_sd)
-        force = -mu_ax * qdd_cmd - m.unsprung_mass * r * phid * phid
-        self.debug = (phi_d, q_d)
+        qdd_cmd = wl * wl * (q_cmd - s.leg_s) + 2 * zl * wl * (qd_cmd - s.leg_sd)
+        force = -mu_ax * qdd_cmd - m.unsprung_mass * r_u * phid * phid
+        self.debug = (phi_T, q_cmd)
         return force, torque
