@@ -203,7 +203,7 @@ class TrialConfig:
     steps: list = dataclasses.field(default_factory=list)     # [(x, dh)]
     eps: float = 30.0
     mu: float = 0.493
-    k_i: float = 0.3
+    k_i: float = 0.05
     v0: float = 5.46
     use_cli: bool = True
     gains: Gains = dataclasses.field(default_factory=Gains)
@@ -252,8 +252,7 @@ def run_trial(cfg: TrialConfig) -> dict:
                             (com[0], state.com_vx, com[2], state.com_vz), floor=0.0)
 
     strides = []
-    cur = dict(t0=0.0, peak=0.0, pitch=0.0, td=None, lo=None, tmpl_td=None, tmpl_lo=None,
-               tmpl_peak=0.0, dz2=0.0, n=0)
+    cur = dict(t0=0.0, peak=0.0, pitch=0.0, td=None, lo=None, dz2=0.0, n=0)
     prev_vz = state.com_vz
     pending_pushes = sorted(cfg.pushes)
     push_until = -1.0
@@ -266,7 +265,6 @@ def run_trial(cfg: TrialConfig) -> dict:
     wall0 = time.perf_counter()
     cmd_i = 0
     phase_prev = ctrl.phase
-    tmpl_stance_prev = tmpl.stance
     for k in range(n_steps):
         t = data.time
         state, com = sensors.read(data)
@@ -294,13 +292,9 @@ def run_trial(cfg: TrialConfig) -> dict:
                            else None,
                            peak_leg_force=cur["peak"], pitch_max_deg=math.degrees(cur["pitch"]),
                            delta=delta, integral=integ, touchdown=cur.get("td_state"),
-                           template=dict(contact_time=(cur["tmpl_lo"] - cur["tmpl_td"])
-                                         if cur["tmpl_lo"] and cur["tmpl_td"] else None,
-                                         peak_leg_force=cur["tmpl_peak"],
-                                         com_height_rms=math.sqrt(cur["dz2"] / max(cur["n"], 1))))
+                           template=dict(com_height_rms=math.sqrt(cur["dz2"] / max(cur["n"], 1))))
                 strides.append(rec)
-            cur = dict(t0=t, peak=0.0, pitch=0.0, td=None, lo=None, tmpl_td=None, tmpl_lo=None,
-                       tmpl_peak=0.0, dz2=0.0, n=0)
+            cur = dict(t0=t, peak=0.0, pitch=0.0, td=None, lo=None, dz2=0.0, n=0)
             if pending_pushes and t >= pending_pushes[0][0]:
                 _, imp = pending_pushes.pop(0)
                 push_until = t + 0.01
@@ -310,12 +304,6 @@ def run_trial(cfg: TrialConfig) -> dict:
         # ---- template (lock-step), force reference
         tmpl.step(dt)
         ref = ForceReference(tmpl.force, tmpl.compression, tmpl.compression_rate, tmpl.stance)
-        if tmpl.stance and not tmpl_stance_prev:
-            cur["tmpl_td"] = t
-        if tmpl_stance_prev and not tmpl.stance:
-            cur["tmpl_lo"] = t
-        tmpl_stance_prev = tmpl.stance
-        cur["tmpl_peak"] = max(cur["tmpl_peak"], tmpl.force)
 
         # ---- controller
         force, torque = ctrl.step(state, params, ref)
@@ -361,6 +349,7 @@ def run_trial(cfg: TrialConfig) -> dict:
             fall_time = t
             break
     wall = time.perf_counter() - wall0
+    attach_template_metrics(strides, tmpl)
     sim = data.time
     return dict(fell=fell, fall_time=fall_time, fall_reason=fall_reason,
                 sim_seconds=sim, wall_seconds=wall,
@@ -371,6 +360,25 @@ def run_trial(cfg: TrialConfig) -> dict:
                             gains=dataclasses.asdict(cfg.gains)),
                 gaits={str(k): v for k, v in table.cache.items()},
                 strides=strides, trace=trace if cfg.trace else None)
+
+
+def attach_template_metrics(strides: list[dict], tmpl: LockstepTemplate):
+    """The resynced template's contact time, period and peak force for each robot stride.
+
+    Robot stride k runs from measured apex k−1 (where the template was resynced) to apex k.
+    The template's stride is its first stance after that resync and its first apex after that
+    stance (recorded even if a later resync interrupted its rise)."""
+    apexes = sorted(t for t, kind in tmpl.events if kind == "APEX")
+    for rec in strides:
+        t0 = rec["t_apex"] - rec["period"]
+        st = next((x for x in tmpl.stances if x[0] >= t0 - 1e-9), None)
+        tm = rec["template"]
+        if st is None or st[0] > rec["t_apex"]:
+            tm.update(contact_time=None, period=None, peak_leg_force=None)
+            continue
+        ap = next((t for t in apexes if t > st[1]), None)
+        tm.update(contact_time=st[1] - st[0], peak_leg_force=st[2],
+                  period=(ap - t0) if ap is not None else None)
 
 
 def segment_metrics(res: dict, band: float = 0.02) -> list[dict]:
@@ -399,6 +407,25 @@ def segment_metrics(res: dict, band: float = 0.02) -> list[dict]:
     return segs
 
 
+def template_comparison(res: dict, skip: int = 1) -> dict:
+    """Robot vs resynced template per stride: relative differences of contact time, period and
+    peak leg force, and the CoM height RMS difference (worst stride, and share within bounds).
+    The first `skip` strides (release transient) are left out."""
+    rows = res["strides"][skip:]
+    out = {}
+    for key in ("contact_time", "period", "peak_leg_force"):
+        d = [abs(r[key] - r["template"][key]) / r["template"][key] for r in rows
+             if r.get(key) and r["template"].get(key)]
+        missing = sum(1 for r in rows if not (r.get(key) and r["template"].get(key)))
+        out[key] = dict(max_rel=max(d) if d else None, mean_rel=sum(d) / len(d) if d else None,
+                        within_10pct=sum(1 for x in d if x <= 0.10) / len(rows) if rows else None,
+                        missing=missing)
+    z = [r["template"]["com_height_rms"] for r in rows]
+    out["com_height_rms"] = dict(max=max(z) if z else None, mean=sum(z) / len(z) if z else None,
+                                 within_2cm=sum(1 for x in z if x <= 0.02) / len(z) if z else None)
+    return out
+
+
 def parse_pairs(items, name):
     out = []
     for it in items or []:
@@ -421,7 +448,7 @@ def main(argv=None):
                     help="floor height change H [m] at x = X [m]")
     ap.add_argument("--eps", type=float, default=30.0, help="energy regulation ε [1/m²]")
     ap.add_argument("--mu", type=float, default=0.493, help="VBLA μ")
-    ap.add_argument("--k-i", type=float, default=0.3, help="integral gain of the regulator")
+    ap.add_argument("--k-i", type=float, default=0.05, help="integral gain of the regulator")
     ap.add_argument("--v0", type=float, default=5.46, help="initial command [m/s]")
     ap.add_argument("--no-cli", action="store_true", help="gait constants from template.py")
     ap.add_argument("--json", metavar="OUT")
@@ -445,6 +472,13 @@ def main(argv=None):
               f"within 2 % after {sg['settle_strides']}, RMS(last 10) = "
               f"{100 * sg['rms_last10']:.2f} %, mean {sg['mean_speed_last10']:.3f} m/s, "
               f"max pitch {sg['max_pitch_deg']:.1f} deg")
+    if s:
+        tc = template_comparison(res)
+        print("  vs template: " + ", ".join(
+            f"{k} max {100 * v['max_rel']:.1f} % ({100 * v['within_10pct']:.0f} % of strides within 10 %)"
+            for k, v in tc.items() if k != "com_height_rms" and v["max_rel"] is not None)
+            + f", CoM height RMS max {100 * tc['com_height_rms']['max']:.2f} cm "
+              f"({100 * tc['com_height_rms']['within_2cm']:.0f} % within 2 cm)")
     for r in s[:3] + s[-3:]:
         print(f"  t={r['t_apex']:7.3f} v={r['apex_speed']:.3f} h={r['apex_height']:.3f} "
               f"T={r['period']:.3f} tc={r['contact_time']} F={r['peak_leg_force']:.0f} "

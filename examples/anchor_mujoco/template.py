@@ -260,6 +260,9 @@ class LockstepTemplate:
         self.t = 0.0
         self.pending = None       # a resync waiting for the template's flight
         self.events: list[tuple[float, str]] = []
+        self.stances: list[tuple[float, float, float]] = []  # (t_touchdown, t_liftoff, peak F)
+        self._peak = 0.0
+        self._t_td = None
 
     def set_params(self, p: TemplateParams):
         """New parameters (e.g. δ from the speed regulator): take effect at the next touchdown."""
@@ -274,6 +277,9 @@ class LockstepTemplate:
         if self.stance:
             self.pending = (np.array(X, dtype=float), floor, self.t)
         else:
+            if self.X[3] > 0.0:
+                # Still rising: its own apex would have come later; record when.
+                self.events.append((self.t + self.X[3] / self.p.gravity, "APEX"))
             self.X = np.array(X, dtype=float)
             self.floor = floor
             self.events.append((self.t, "RESYNC"))
@@ -317,6 +323,7 @@ class LockstepTemplate:
                 self.foot = (Xt[0] + q.leg_length * uxt, Xt[2] + q.leg_length * uzt)
                 self.stance = True
                 self.events.append((self.t + tau, "TOUCHDOWN"))
+                self._peak, self._t_td = 0.0, self.t + tau
                 self.X = Xt
                 self._rk4(dt - tau)
             else:
@@ -342,6 +349,7 @@ class LockstepTemplate:
             self.foot = None
             self.force = self.compression = self.compression_rate = 0.0
             self.events.append((self.t + h, "LIFTOFF"))
+            self.stances.append((self._t_td, self.t + h, self._peak))
             if self.pending is not None:
                 Xp, floor, t_meas = self.pending
                 self.pending = None
@@ -354,4 +362,5 @@ class LockstepTemplate:
                 return
         else:
             self.force, self.compression, self.compression_rate = f, s, sd
+            self._peak = max(self._peak, f)
         self.X = Xn
