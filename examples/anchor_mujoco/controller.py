@@ -111,7 +111,6 @@ class Gains:
     min_flight: float = 0.02         # debounce: a stance cannot start sooner after liftoff [s]
     min_stance: float = 0.03         # debounce: a liftoff cannot come sooner after touchdown [s]
     liftoff_s: float = 0.0015        # s below which a stance may end (with ṡ ≤ 0) [m]
-    touchdown_s_tol: float = 9.0   # a touchdown shorter than ℓ0 by more restarts s there [m]
     # Stance posture: PD on torso pitch (torque on the torso), reference lean.
     pitch_kp: float = 1500.0         # [N·m/rad]
     pitch_kd: float = 120.0          # [N·m·s/rad]
@@ -188,7 +187,7 @@ class AnchorController:
         self.latched: StrideParams | None = None
         self.floor = 0.0            # floor height estimate (foot contact at the last touchdown)
         self.t_touchdown = -1.0
-        self.s_touchdown = 0.0      # leg compression at touchdown (0 unless it came down short)
+        self.s_touchdown = 0.0      # leg compression at touchdown (logged)
         self.t_liftoff = -1.0
         self.plan = None            # flight plan (see _plan_swing)
         self.pitch_lean = 0.0       # stance pitch reference lean [rad]
@@ -212,8 +211,7 @@ class AnchorController:
             if s.foot_force > g.touchdown_force and s.t - self.t_liftoff > g.min_flight:
                 self._touchdown(s, params)
         else:
-            if (s.t - self.t_touchdown > g.min_stance and s.leg_s - self.s_touchdown <= g.liftoff_s
-                    and s.leg_sd <= 0.0):
+            if s.t - self.t_touchdown > g.min_stance and s.leg_s <= g.liftoff_s and s.leg_sd <= 0.0:
                 self._liftoff(s, params)
         if self.phase == STANCE:
             force = self._stance_force(s, ref)
@@ -234,11 +232,11 @@ class AnchorController:
         # apex, which can fall inside the robot's stance; the robot's force must not jump.
         self.latched = dataclasses.replace(params)
         self.floor = s.foot_z - self.model.foot_radius
-        # A foot that meets the floor with the leg shortened (a flight too short for the swing)
-        # starts the stance from that length: the template's leg always touches down at its
-        # rest length, so the stance's virtual rest length is the touchdown length and the force
-        # starts at zero (no jump, and no free energy from a pre-loaded virtual spring).
-        self.s_touchdown = max(s.leg_s, 0.0) if s.leg_s > self.g.touchdown_s_tol else 0.0
+        # A leg that meets the floor shorter than ℓ0 (a flight too short for the swing) gets
+        # the template's law on s = ℓ0 − ℓ as it is: the force starts at k·s_td. (Restarting s
+        # from the touchdown length instead, no force step, was tried: each such stance lifts
+        # off lower and the next flight is shorter still; see NOTES.md.)
+        self.s_touchdown = max(s.leg_s, 0.0)
         self.events.append((s.t, "touchdown"))
 
     def _liftoff(self, s: RobotState, params: StrideParams):
@@ -251,11 +249,11 @@ class AnchorController:
     def _stance_force(self, s: RobotState, ref: ForceReference | None) -> float:
         p = self.latched
         if self.mode == "impedance" or ref is None:
-            x, xd = s.leg_s - self.s_touchdown, s.leg_sd
+            x, xd = s.leg_s, s.leg_sd
             x2 = x * x
             f = p.stiffness * x + p.damping * (x2 * x2 / (p.amplitude * p.amplitude) - x2) * xd
         else:
-            f = (ref.force + self.g.force_k_err * (s.leg_s - self.s_touchdown - ref.compression)
+            f = (ref.force + self.g.force_k_err * (s.leg_s - ref.compression)
                  + self.g.force_c_err * (s.leg_sd - ref.compression_rate))
         # A foot can only push on the ground.
         return max(f, 0.0)
@@ -323,16 +321,19 @@ class AnchorController:
         #     leg angle (tied to the actual angle, not the clock, so that length and angle cannot
         #     disagree when the swing lags), looking ahead to the vertical while the foot is
         #     still behind the hip (it has to pass under it); the clearance fades to 0 over the
-        #     last `clear_window` of angle. Never overridden: if the flight is too short for the
-        #     swing, the foot comes down where the angle is instead of being thrown at the floor.
+        #     last `clear_window` of angle. Not overridden by the deadline: if the flight is too
+        #     short for the swing, the foot comes down where the angle is instead of being thrown
+        #     at the floor.
         # Extension is rate-limited to `extend_rate`; retraction is immediate.
         lag = e
         hc = g.clearance * min(max(lag / g.clear_window, 0.0), 1.0)
         phi_eff = 0.0 if phi > 0.0 else phi
         room = s.hip_z - self.floor - hc               # height available for the leg [m]
-        q_cl = max(l0 - room / math.cos(phi_eff), 0.0)
-        q_sw = 0.0
+        q_cl = q_sw = 0.0
         if lag > g.final_window:
+            # Only while swinging: on target the leg is at ℓ0 even if the hip is already lower
+            # than the estimated floor allows (the floor is lower: a step down; reach for it).
+            q_cl = max(l0 - room / math.cos(phi_eff), 0.0)
             q_sw = min(g.swing_shortening, g.extend_rate * max(to_td - g.t_still, 0.0))
         q_target = min(max(q_sw, q_cl), g.max_shortening)
         q_cmd = max(q_target, p["q_cmd"] - g.extend_rate * g.control_period)

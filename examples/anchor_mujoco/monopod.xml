@@ -138,5 +138,7 @@
     <subtreelinvel name="com_vel" body="torso"/>
     <touch name="foot_touch" site="foot"/>
     <framepos name="foot_pos" objtype="site" objname="foot"/>
+    <!-- Foot velocity: only for the energy bookkeeping of offline_trial.py (impact loss). -->
+    <framelinvel name="foot_vel" objtype="site" objname="foot"/>
   </sensor>
 </mujoco>

@@ -175,7 +175,7 @@ class Sensors:
             return model.sensor_adr[i]
         self.a = {n: adr(n) for n in ("x", "z", "pitch", "hip_q", "leg_q", "pitch_rate",
                                      "hip_qd", "leg_qd", "com", "com_vel", "foot_touch",
-                                     "foot_pos")}
+                                     "foot_pos", "foot_vel")}
 
     def read(self, data) -> tuple[RobotState, np.ndarray]:
         sd, a = data.sensordata, self.a
@@ -187,6 +187,10 @@ class Sensors:
                         leg_sd=sd[a["leg_qd"]], foot_force=sd[a["foot_touch"]],
                         foot_z=sd[a["foot_pos"] + 2])
         return st, com
+
+    def foot_velocity(self, data) -> np.ndarray:
+        a = self.a["foot_vel"]
+        return data.sensordata[a:a + 3].copy()
 
 
 # ---------------------------------------------------------------------------------------------
@@ -252,7 +256,11 @@ def run_trial(cfg: TrialConfig) -> dict:
                             (com[0], state.com_vx, com[2], state.com_vz), floor=0.0)
 
     strides = []
-    cur = dict(t0=0.0, peak=0.0, pitch=0.0, td=None, lo=None, dz2=0.0, n=0)
+    blank = dict(peak=0.0, pitch=0.0, td=None, lo=None, dz2=0.0, n=0, e_impact=0.0, w_quartic=0.0,
+                 w_leg_stance=0.0, w_hip_stance=0.0, w_hip_flight=0.0, w_leg_flight=0.0)
+    cur = dict(blank, t0=0.0)
+    m_unsprung = RobotModel().unsprung_mass
+    foot_v_prev = sensors.foot_velocity(data)
     prev_vz = state.com_vz
     pending_pushes = sorted(cfg.pushes)
     push_until = -1.0
@@ -286,15 +294,21 @@ def run_trial(cfg: TrialConfig) -> dict:
             tmpl.set_params(base.with_amplitude(delta))
             tmpl.resync((com[0], v_m, com[2], 0.0), floor=ctrl.floor)
             if strides or cur["td"] is not None:
-                rec = dict(t_apex=t, apex_speed=v_m, apex_height=h_m, commanded_speed=v_c,
+                rec = dict(t_apex=t, x_apex=com[0], apex_speed=v_m, apex_height=h_m,
+                           commanded_speed=v_c,
                            period=t - cur["t0"],
                            contact_time=(cur["lo"] - cur["td"]) if cur["lo"] and cur["td"]
                            else None,
                            peak_leg_force=cur["peak"], pitch_max_deg=math.degrees(cur["pitch"]),
                            delta=delta, integral=integ, touchdown=cur.get("td_state"),
+                           energy=dict(impact=cur["e_impact"], quartic=cur["w_quartic"],
+                                       leg_stance=cur["w_leg_stance"],
+                                       hip_stance=cur["w_hip_stance"],
+                                       leg_flight=cur["w_leg_flight"],
+                                       hip_flight=cur["w_hip_flight"]),
                            template=dict(com_height_rms=math.sqrt(cur["dz2"] / max(cur["n"], 1))))
                 strides.append(rec)
-            cur = dict(t0=t, peak=0.0, pitch=0.0, td=None, lo=None, dz2=0.0, n=0)
+            cur = dict(blank, t0=t)
             if pending_pushes and t >= pending_pushes[0][0]:
                 _, imp = pending_pushes.pop(0)
                 push_until = t + 0.01
@@ -320,6 +334,21 @@ def run_trial(cfg: TrialConfig) -> dict:
             else:
                 cur["lo"] = t
             phase_prev = ctrl.phase
+        # Energy bookkeeping [J]: impact ½·m_u·|v_foot|² just before touchdown; the quartic
+        # term's work on the body −∫d(s)·ṡ² dt; actuator work ∫F·(−ṡ) dt and ∫τ·q̇_hip dt.
+        if ctrl.phase == "stance" and cur.get("td") == t:
+            cur["e_impact"] += 0.5 * m_unsprung * float(foot_v_prev @ foot_v_prev)
+        if ctrl.phase == "stance":
+            lp = ctrl.latched
+            x2 = state.leg_s * state.leg_s
+            d_s = lp.damping * (x2 * x2 / (lp.amplitude * lp.amplitude) - x2)
+            cur["w_quartic"] -= d_s * state.leg_sd * state.leg_sd * dt
+            cur["w_leg_stance"] -= force * state.leg_sd * dt
+            cur["w_hip_stance"] += torque * state.hip_rate * dt
+        else:
+            cur["w_leg_flight"] -= force * state.leg_sd * dt
+            cur["w_hip_flight"] += torque * state.hip_rate * dt
+        foot_v_prev = sensors.foot_velocity(data)
         if ctrl.phase == "stance":
             cur["peak"] = max(cur["peak"], force)
         cur["pitch"] = max(cur["pitch"], abs(state.pitch))
