@@ -14,19 +14,23 @@ The three parts (Raibert's decomposition, with the template's force law and leg 
   fall inside the robot's stance; the force must not jump).
   ``force``: the leg actuator tracks the template's published force magnitude F_ref (the node
   runs with ``feedback: resync``, so its stance is phase-locked to the robot's), plus a weak
-  spring on the compression error, F = F_ref + k_e·(s − s_ref), so that a few milliseconds of
-  phase error between the two touchdowns cannot let the leg collapse or kick.
-* **Stance, posture.** Hip torque regulates the torso pitch (PD). The torso reference leans back
-  by the amount the coming flight swing will pitch it forward (angular momentum is conserved in
-  flight, so the swing can only be compensated in stance).
+  spring on the compression error, F = F_ref + k_e·(s − s_ref). While the robot is on the
+  ground and the template is not (touchdowns a few ms apart, a short flight after a
+  disturbance) the leg falls back on the template's law on its own compression, so it never
+  goes limp.
+* **Stance, posture.** Hip torque regulates the torso pitch (PD on pitch and pitch rate; the
+  torso gets the reaction −τ). In flight the torso cannot be controlled (angular momentum is
+  conserved): the swing pitches it forward by about J_leg/I_torso times the swing angle, and the
+  stance brings it back.
 * **Flight, leg placement.** The hip places the leg along the VBLA direction of the robot's own
   CoM velocity, eq. (13), 𝒪 = (1 − μ)·v − μ·g·ẑ, in the world frame (leg world angle = torso
-  pitch + hip angle). The swing is a quintic in the leg's world angle timed to the flight that is
-  actually coming (touchdown predicted from the measured CoM state with the template's own
-  touchdown rule), the leg is shortened during the swing (foot clearance computed from the
-  predicted hip height) and is back at ℓ0, still, a hold time before the predicted touchdown;
-  during the hold the leg retracts (rotates backwards) at a set rate so that it reaches the VBLA
-  angle at the predicted touchdown with the foot moving back, which cuts the touchdown impact.
+  pitch + hip angle), evaluated at the touchdown predicted from the measured CoM state with the
+  template's own touchdown rule (§V). The swing is minimum-time under the hip torque limit, so
+  the leg is on target as early as the flight allows (what the short flights of the slow gaits
+  need; the net pitch disturbance of a swing does not depend on its speed). The leg is shortened
+  while it swings (foot clearance, and less inertia about the hip), is back at ℓ0, still, before
+  the predicted touchdown, and retracts (rotates backwards) into the touchdown so that the foot
+  meets the floor moving back, which cuts the impact loss.
 
 Angles: pitch positive nose-down (rotation about the world y axis, x towards −z); the leg's world
 angle φ is positive with the foot behind the hip; foot = hip + ℓ·(−sin φ, −cos φ).
@@ -111,11 +115,12 @@ class Gains:
     min_flight: float = 0.02         # debounce: a stance cannot start sooner after liftoff [s]
     min_stance: float = 0.03         # debounce: a liftoff cannot come sooner after touchdown [s]
     liftoff_s: float = 0.0015        # s below which a stance may end (with ṡ ≤ 0) [m]
-    # Stance posture: PD on torso pitch (torque on the torso), reference lean.
+    # Stance posture: PD on torso pitch (torque on the torso). With I_torso = 4.73 kg·m²:
+    # ω_n = √(1500/4.73) ≈ 18 rad/s, ζ = 120/(2·√(1500·4.73)) ≈ 0.71, i.e. about half a period
+    # within a 0.18 s stance; 10° of error asks for 260 N·m (below the 300 N·m limit).
     pitch_kp: float = 1500.0         # [N·m/rad]
     pitch_kd: float = 120.0          # [N·m·s/rad]
-    pitch_ref: float = 0.0           # constant part of the stance pitch reference [rad]
-    pitch_lean_gain: float = 0.5     # fraction of the predicted flight pitch change leaned back
+    pitch_ref: float = 0.0           # stance pitch reference [rad]
     # Flight: minimum-time swing servo on the leg's world angle, leg-length servo.
     control_period: float = 0.0005   # tick of the controller [s] (rate limits)
     swing_brake_share: float = 0.7   # braking acceleration / (τ_max/J) of the swing
@@ -134,7 +139,8 @@ class Gains:
     extend_rate: float = 8.0         # fastest extension to ℓ0 [m/s]
     t_still: float = 0.012           # leg at ℓ0 and still this long before touchdown [s]
     lift_rate: float = 1.0           # foot lift rate assumed by the angle safety [m/s]
-    # Force mode: spring on the compression error.
+    # Force mode: spring on the compression error (a quarter of k: enough to absorb a few ms
+    # of touchdown phase error, weak enough that the template's force dominates).
     force_k_err: float = 2500.0      # k_e [N/m]
     force_c_err: float = 0.0         # [N·s/m]
 
@@ -188,9 +194,9 @@ class AnchorController:
         self.floor = 0.0            # floor height estimate (foot contact at the last touchdown)
         self.t_touchdown = -1.0
         self.s_touchdown = 0.0      # leg compression at touchdown (logged)
+        self.ref_mismatch_ticks = 0  # force mode: stance ticks with the reference in flight
         self.t_liftoff = -1.0
         self.plan = None            # flight plan (see _plan_swing)
-        self.pitch_lean = 0.0       # stance pitch reference lean [rad]
         self.last_force = 0.0
         self.debug = (0.0, 0.0)     # last swing targets (φ_d, s_d), for logging
         self.events: list[tuple[float, str]] = []
@@ -201,7 +207,7 @@ class AnchorController:
         self.phase = FLIGHT
         self.floor = floor
         self.t_liftoff = state.t
-        self._plan_swing(state, params, hold_only=True)
+        self._plan_swing(state, params)
 
     def step(self, s: RobotState, params: StrideParams,
              ref: ForceReference | None = None) -> tuple[float, float]:
@@ -248,23 +254,29 @@ class AnchorController:
     # ------------------------------------------------------------------ stance
     def _stance_force(self, s: RobotState, ref: ForceReference | None) -> float:
         p = self.latched
-        if self.mode == "impedance" or ref is None:
+        if self.mode == "force" and ref is not None and ref.in_stance:
+            f = (ref.force + self.g.force_k_err * (s.leg_s - ref.compression)
+                 + self.g.force_c_err * (s.leg_sd - ref.compression_rate))
+        else:
+            # Impedance mode; and force mode while the reference is out of phase with the robot
+            # (the robot is on the ground, the template is not, e.g. a touchdown a few ms apart
+            # or a short flight after a disturbance): the template's own law on the robot's leg,
+            # so the leg never goes limp. Counted in `ref_mismatch_ticks`.
+            if self.mode == "force" and ref is not None:
+                self.ref_mismatch_ticks += 1
             x, xd = s.leg_s, s.leg_sd
             x2 = x * x
             f = p.stiffness * x + p.damping * (x2 * x2 / (p.amplitude * p.amplitude) - x2) * xd
-        else:
-            f = (ref.force + self.g.force_k_err * (s.leg_s - ref.compression)
-                 + self.g.force_c_err * (s.leg_sd - ref.compression_rate))
         # A foot can only push on the ground.
         return max(f, 0.0)
 
     def _posture_torque(self, s: RobotState) -> float:
         g = self.g
-        u = g.pitch_kp * (g.pitch_ref + self.pitch_lean - s.pitch) - g.pitch_kd * s.pitch_rate
+        u = g.pitch_kp * (g.pitch_ref - s.pitch) - g.pitch_kd * s.pitch_rate
         return -u  # the hip torque acts on the leg; the torso gets −τ
 
     # ------------------------------------------------------------------ flight
-    def _plan_swing(self, s: RobotState, params: StrideParams, hold_only: bool = False):
+    def _plan_swing(self, s: RobotState, params: StrideParams):
         """Predict the flight that is coming from the measured state (the template's touchdown
         rule applied to the robot's own CoM state and floor estimate)."""
         t_fl = predict_touchdown(s.hip_z, s.com_vx, s.com_vz, self.floor, params.leg_length,

@@ -271,6 +271,7 @@ def run_trial(cfg: TrialConfig) -> dict:
     i_hip = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, "hip")
     n_steps = int(round(cfg.sim_seconds / dt))
     wall0 = time.perf_counter()
+    wall_ctrl = wall_mj = 0.0
     cmd_i = 0
     phase_prev = ctrl.phase
     for k in range(n_steps):
@@ -281,7 +282,9 @@ def run_trial(cfg: TrialConfig) -> dict:
             gait = table.get(v_c)
             cmd_i += 1
         # ---- measured apex: the node's speed regulator (and resync of the shadow template)
-        if prev_vz > 0.0 >= state.com_vz and ctrl.phase == "flight":
+        # The node sees only the odometry: an apex is the measured vertical CoM velocity
+        # crossing zero downwards (whatever the robot's phase; debounced by 0.1 s).
+        if prev_vz > 0.0 >= state.com_vz and t - cur["t0"] > 0.1:
             # Interpolate the apex height to the zero crossing of vz.
             f = prev_vz / (prev_vz - state.com_vz) if prev_vz != state.com_vz else 1.0
             h_m = com[2] - (1.0 - f) * dt * prev_vz * 0.0 - ctrl.floor
@@ -320,7 +323,9 @@ def run_trial(cfg: TrialConfig) -> dict:
         ref = ForceReference(tmpl.force, tmpl.compression, tmpl.compression_rate, tmpl.stance)
 
         # ---- controller
+        tc0 = time.perf_counter()
         force, torque = ctrl.step(state, params, ref)
+        wall_ctrl += time.perf_counter() - tc0
         data.ctrl[i_leg] = force
         data.ctrl[i_hip] = torque
         if ctrl.phase != phase_prev:
@@ -362,7 +367,9 @@ def run_trial(cfg: TrialConfig) -> dict:
                           state.pitch + state.hip, state.leg_s, force, torque,
                           state.foot_force, tmpl.X[2], tmpl.force, 1.0 if ctrl.phase == "stance"
                           else 0.0, delta, ctrl.debug[0], ctrl.debug[1]))
+        tm0 = time.perf_counter()
         mujoco.mj_step(model, data)
+        wall_mj += time.perf_counter() - tm0
 
         # ---- fall detection
         zf = floor_height(segs, com[0])
@@ -381,8 +388,11 @@ def run_trial(cfg: TrialConfig) -> dict:
     attach_template_metrics(strides, tmpl)
     sim = data.time
     return dict(fell=fell, fall_time=fall_time, fall_reason=fall_reason,
+                force_ref_mismatch_s=ctrl.ref_mismatch_ticks * dt,
                 sim_seconds=sim, wall_seconds=wall,
                 ms_wall_per_sim_second=1000.0 * wall / max(sim, 1e-9),
+                ms_wall_per_sim_second_mujoco=1000.0 * wall_mj / max(sim, 1e-9),
+                ms_wall_per_sim_second_controller=1000.0 * wall_ctrl / max(sim, 1e-9),
                 realtime_factor=sim / wall if wall > 0 else None,
                 config=dict(control=cfg.control, feedback=cfg.feedback, eps=cfg.eps, mu=cfg.mu,
                             k_i=cfg.k_i, cmd_vel=cmds, pushes=cfg.pushes, steps=cfg.steps,
@@ -495,7 +505,10 @@ def main(argv=None):
     s = res["strides"]
     print(f"fell={res['fell']} ({res['fall_reason']} at {res['fall_time']}) strides={len(s)} "
           f"sim={res['sim_seconds']:.1f}s wall={res['wall_seconds']:.1f}s "
-          f"({res['ms_wall_per_sim_second']:.0f} ms per sim s)")
+          f"({res['ms_wall_per_sim_second']:.0f} ms per sim s: MuJoCo "
+          f"{res['ms_wall_per_sim_second_mujoco']:.0f}, controller "
+          f"{res['ms_wall_per_sim_second_controller']:.0f}, the rest is the node stand-in "
+          f"and logging)")
     for sg in segment_metrics(res):
         print(f"  segment t>={sg['t_start']:.0f}s v_c={sg['commanded']}: {sg['strides']} strides, "
               f"within 2 % after {sg['settle_strides']}, RMS(last 10) = "

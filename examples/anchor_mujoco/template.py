@@ -285,6 +285,7 @@ class LockstepTemplate:
             self.events.append((self.t, "RESYNC"))
 
     def _acc(self, X):
+        """(Ẋ, F, s, ṡ) in stance, eqs. (14)-(15); plain floats (this runs 4× per tick)."""
         p, foot = self.p, self.foot
         dx, dz = X[0] - foot[0], X[2] - foot[1]
         ell = math.hypot(dx, dz)
@@ -292,7 +293,8 @@ class LockstepTemplate:
         s = p.leg_length - ell
         sd = -(ux * X[1] + uz * X[3])
         f = leg_force(p.stiffness, p.damping, p.amplitude, s, sd)
-        return np.array((X[1], f * ux / p.mass, X[3], f * uz / p.mass - p.gravity)), f, s, sd
+        fm = f / p.mass
+        return (X[1], fm * ux, X[3], fm * uz - p.gravity), f, s, sd
 
     def step(self, dt: float):
         X, p = self.X, self.p
@@ -336,12 +338,13 @@ class LockstepTemplate:
         self.t += dt
 
     def _rk4(self, h: float):
-        X = self.X
+        X = tuple(float(v) for v in self.X)
         k1, *_ = self._acc(X)
-        k2, *_ = self._acc(X + 0.5 * h * k1)
-        k3, *_ = self._acc(X + 0.5 * h * k2)
-        k4, *_ = self._acc(X + h * k3)
-        Xn = X + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        k2, *_ = self._acc(tuple(x + 0.5 * h * k for x, k in zip(X, k1)))
+        k3, *_ = self._acc(tuple(x + 0.5 * h * k for x, k in zip(X, k2)))
+        k4, *_ = self._acc(tuple(x + h * k for x, k in zip(X, k3)))
+        Xn = np.array([x + h / 6.0 * (a + 2 * b + 2 * c + d)
+                       for x, a, b, c, d in zip(X, k1, k2, k3, k4)])
         _, f, s, sd = self._acc(Xn)
         if s <= 0.0 and sd < 0.0:
             # Liftoff: the force returns to zero, flight starts (event located to the tick).
