@@ -98,13 +98,14 @@ def pct(x, d=2):
 
 def write_summary(rows: dict, path: str, eps: float, k_i: float):
     L = [f"Offline acceptance, ε = {eps:g} m⁻², k_I = {k_i:g} (acceptance.py).", ""]
-    L += ["| scenario | fell | strides | max \\|pitch\\| | wall ms / sim s |",
+    L += ["| scenario | fell | strides | max \\|pitch\\| | wall ms / sim s (MuJoCo, controller) |",
           "|---|---|---|---|---|"]
     for n, r in rows.items():
         mp = max((s["pitch_max_deg"] for s in r["strides"]), default=float("nan"))
         fall = f"yes, {r['fall_time']:.1f} s ({r['fall_reason']})" if r["fell"] else "no"
         L.append(f"| {n} | {fall} | {len(r['strides'])} | {mp:.1f}° | "
-                 f"{r['ms_wall_per_sim_second']:.0f} |")
+                 f"{r['ms_wall_per_sim_second']:.0f} ({r['ms_wall_per_sim_second_mujoco']:.0f}, "
+                 f"{r['ms_wall_per_sim_second_controller']:.0f}) |")
     L += ["", "Speed segments (apex speed vs command):", "",
           "| scenario | v_c [m/s] | strides | within 2 % after (strides) | RMS err last 10 | "
           "mean last 10 [m/s] |", "|---|---|---|---|---|---|"]

@@ -120,7 +120,10 @@ class Gains:
     # within a 0.18 s stance; 10° of error asks for 260 N·m (below the 300 N·m limit).
     pitch_kp: float = 1500.0         # [N·m/rad]
     pitch_kd: float = 120.0          # [N·m·s/rad]
-    pitch_ref: float = 0.0           # stance pitch reference [rad]
+    # Reference −0.055 rad (−3.2°): half the torso's pitch-up over one flight measured with a
+    # 0 reference (6.6° ≈ J_leg·Δφ/I_torso summed over the swing and its braking), so the torso
+    # oscillates about upright instead of between 0° and +6.6°.
+    pitch_ref: float = -0.055        # stance pitch reference [rad]
     # Flight: minimum-time swing servo on the leg's world angle, leg-length servo.
     control_period: float = 0.0005   # tick of the controller [s] (rate limits)
     swing_brake_share: float = 0.7   # braking acceleration / (τ_max/J) of the swing

@@ -212,6 +212,8 @@ class TrialConfig:
     use_cli: bool = True
     gains: Gains = dataclasses.field(default_factory=Gains)
     trace: bool = False
+    unilateral_template: bool = False  # experiment: reference force clipped at 0
+    delta_delay_strides: int = 0  # δ reaches the robot this many strides late (robustness test)
 
 
 def run_trial(cfg: TrialConfig) -> dict:
@@ -242,6 +244,7 @@ def run_trial(cfg: TrialConfig) -> dict:
 
     delta = gait["delta_ff"]
     integ = 0.0
+    delta_queue: list[float] = []
 
     def stride_params(d):
         q = base.with_amplitude(d)
@@ -253,7 +256,8 @@ def run_trial(cfg: TrialConfig) -> dict:
     state, com = sensors.read(data)
     ctrl.reset(state, params, floor=0.0)
     tmpl = LockstepTemplate(base.with_amplitude(delta),
-                            (com[0], state.com_vx, com[2], state.com_vz), floor=0.0)
+                            (com[0], state.com_vx, com[2], state.com_vz), floor=0.0,
+                            unilateral=cfg.unilateral_template)
 
     strides = []
     blank = dict(peak=0.0, pitch=0.0, td=None, lo=None, dz2=0.0, n=0, e_impact=0.0, w_quartic=0.0,
@@ -293,8 +297,11 @@ def run_trial(cfg: TrialConfig) -> dict:
                 delta, integ = delta_for_stride(v_m, h_m, v_c, gait, integ, cfg.k_i)
             else:
                 delta = gait["delta_ff"]
-            params = stride_params(delta)
-            tmpl.set_params(base.with_amplitude(delta))
+            delta_queue.append(delta)
+            delta_used = delta_queue.pop(0) if len(delta_queue) > cfg.delta_delay_strides \
+                else delta_queue[0]
+            params = stride_params(delta_used)
+            tmpl.set_params(base.with_amplitude(delta_used))
             tmpl.resync((com[0], v_m, com[2], 0.0), floor=ctrl.floor)
             if strides or cur["td"] is not None:
                 rec = dict(t_apex=t, x_apex=com[0], apex_speed=v_m, apex_height=h_m,
@@ -490,6 +497,10 @@ def main(argv=None):
     ap.add_argument("--k-i", type=float, default=0.05, help="integral gain of the regulator")
     ap.add_argument("--v0", type=float, default=5.46, help="initial command [m/s]")
     ap.add_argument("--no-cli", action="store_true", help="gait constants from template.py")
+    ap.add_argument("--unilateral-template", action="store_true",
+                    help="experiment: the stand-in template's leg force is clipped at 0")
+    ap.add_argument("--delta-delay", type=int, default=0, metavar="N",
+                    help="apply the regulator's δ N strides late (robustness to a late node)")
     ap.add_argument("--json", metavar="OUT")
     ap.add_argument("--trace", action="store_true", help="store a time series in the JSON")
     a = ap.parse_args(argv)
@@ -497,7 +508,9 @@ def main(argv=None):
                       feedback="none" if a.feedback == "none" else "speed",
                       cmd_vel=parse_pairs(a.cmd_vel, "cmd"), pushes=parse_pairs(a.push, "push"),
                       steps=parse_pairs(a.step, "step"), eps=a.eps, mu=a.mu, k_i=a.k_i,
-                      v0=a.v0, use_cli=not a.no_cli, trace=a.trace)
+                      v0=a.v0, use_cli=not a.no_cli, trace=a.trace,
+                      delta_delay_strides=a.delta_delay,
+                      unilateral_template=a.unilateral_template)
     res = run_trial(cfg)
     if a.json:
         with open(a.json, "w") as f:

@@ -247,7 +247,8 @@ class LockstepTemplate:
     jumps inside a stance), as specified in issue 13.
     """
 
-    def __init__(self, params: TemplateParams, X0, floor: float = 0.0):
+    def __init__(self, params: TemplateParams, X0, floor: float = 0.0, unilateral: bool = False):
+        self.unilateral = unilateral
         self.p = params           # parameters of the stride in progress (latched at touchdown)
         self.next_p = params      # parameters to use from the next touchdown on
         self.X = np.array(X0, dtype=float)
@@ -293,6 +294,8 @@ class LockstepTemplate:
         s = p.leg_length - ell
         sd = -(ux * X[1] + uz * X[3])
         f = leg_force(p.stiffness, p.damping, p.amplitude, s, sd)
+        if self.unilateral and f < 0.0:
+            f = 0.0   # experiment: a template that cannot pull on the ground (see NOTES.md)
         fm = f / p.mass
         return (X[1], fm * ux, X[3], fm * uz - p.gravity), f, s, sd
 
