@@ -140,6 +140,7 @@ class Gains:
     swing_shortening: float = 0.30   # leg shortening while swinging (cuts the inertia) [m]
     max_shortening: float = 0.35     # [m]
     extend_rate: float = 8.0         # fastest extension to ℓ0 [m/s]
+    extend_decel: float = 400.0      # deceleration of the extension into ℓ0 [m/s²]
     t_still: float = 0.012           # leg at ℓ0 and still this long before touchdown [s]
     lift_rate: float = 1.0           # foot lift rate assumed by the angle safety [m/s]
     # Force mode: spring on the compression error (a quarter of k: enough to absorb a few ms
@@ -351,7 +352,11 @@ class AnchorController:
             q_cl = max(l0 - room / math.cos(phi_eff), 0.0)
             q_sw = min(g.swing_shortening, g.extend_rate * max(to_td - g.t_still, 0.0))
         q_target = min(max(q_sw, q_cl), g.max_shortening)
-        q_cmd = max(q_target, p["q_cmd"] - g.extend_rate * g.control_period)
+        # Extension at most `extend_rate`, slowing on the stopping curve √(2·a·Δq) so that the
+        # leg arrives at the ℓ0 stop at rest instead of hitting it (a leg still bouncing on its
+        # stop at touchdown is not "still").
+        v_ext = min(g.extend_rate, math.sqrt(2.0 * g.extend_decel * max(p["q_cmd"] - q_target, 0.0)))
+        q_cmd = max(q_target, p["q_cmd"] - v_ext * g.control_period)
         qd_cmd = (q_cmd - p["q_cmd"]) / g.control_period if q_cmd < p["q_cmd"] else 0.0
         p["q_cmd"] = q_cmd
         # Leg-length servo on the unsprung mass, with the centrifugal load of the swing.

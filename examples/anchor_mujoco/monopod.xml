@@ -84,9 +84,10 @@
                bottom-out stop (template compressions are below 0.2 m; flight retraction
                <= 0.25 m). armature 0.05 kg: reflected inertia of the leg transmission (a low-
                ratio belt or cable drive, not a high-lead ball screw, so the unsprung inertia
-               stays close to the shank+foot mass). -->
+               stays close to the shank+foot mass). solreflimit 5 ms, critically damped: a stiff
+               rubber end stop (MuJoCo's default 20 ms lets the leg overshoot ℓ0 by centimetres). -->
           <joint name="leg" type="slide" axis="0 0 1" range="0 0.50" armature="0.05"
-                 damping="1.0"/>
+                 damping="1.0" solreflimit="0.005 1"/>
           <!-- Shank + foot as one rigid unsprung body, 1.10 kg:
                  shank tube 0.80 kg, CoM 0.600 m below the hip at q = 0, length 0.5 m
                    (own Iyy = 0.8 * 0.5^2 / 12 = 0.0167 kg m^2);
