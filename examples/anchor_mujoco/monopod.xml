@@ -22,8 +22,9 @@
 
   Contact: the foot sphere (r = 25 mm) against the floor, friction 1.0 (rubber on concrete is
   0.8-1.0; running needs about |Fx|/Fz <= 0.3 at the marathon gait, so it never slips).
-  solref time constant 4 ms (>= 2 x timestep, MuJoCo's stability rule; stiff enough that the
-  foot sinks only a few mm at the 2 kN peak force, checked in NOTES.md).
+  solref time constant 4 ms (>= 2 x timestep, MuJoCo's stability rule). Measured in the
+  120 s command run: the foot sinks 0.7 mm (median over stance) and 0.8 mm at the 2.1 kN peak;
+  the 99th percentile, 8 mm, is touchdown impacts (NOTES.md).
 -->
 <mujoco model="quartic_monopod">
   <compiler angle="radian" autolimits="true"/>
