@@ -289,9 +289,10 @@ def run_trial(cfg: TrialConfig) -> dict:
         # The node sees only the odometry: an apex is the measured vertical CoM velocity
         # crossing zero downwards (whatever the robot's phase; debounced by 0.1 s).
         if prev_vz > 0.0 >= state.com_vz and t - cur["t0"] > 0.1:
-            # Interpolate the apex height to the zero crossing of vz.
-            f = prev_vz / (prev_vz - state.com_vz) if prev_vz != state.com_vz else 1.0
-            h_m = com[2] - (1.0 - f) * dt * prev_vz * 0.0 - ctrl.floor
+            # CoM height above the floor estimate (the foot contact height at the last
+            # touchdown: what the robot knows of the floor). Sampled at the tick after the zero
+            # crossing: at most 0.5 ms late, i.e. ~1 µm below the apex.
+            h_m = com[2] - ctrl.floor
             v_m = state.com_vx
             if cfg.feedback == "speed":
                 delta, integ = delta_for_stride(v_m, h_m, v_c, gait, integ, cfg.k_i)
