@@ -27,3 +27,4 @@ pub mod plot;
 pub mod ros;
 pub mod rt;
 pub mod sim;
+pub mod telemetry;

@@ -1,23 +1,26 @@
-//! An offline run of the node's loop recorded as a bag: the same [`RtCore`] ticks at
-//! t_k = k / rate_hz from the limit-cycle apex, the same conversions ([`crate::ros::convert`]),
-//! the same topics, types and QoS as the node (README "Topics and QoS"), stamped with
-//! simulated time (t = 0 is 0 ns) and with `/clock` at every tick.
+//! An offline run of the node's loop recorded as a bag: the same loop ([`crate::rt::RtCore`])
+//! ticks at t_k = k / rate_hz from the limit-cycle apex, and the same telemetry path
+//! ([`crate::telemetry::Drain`]) writes the node's topics with their types and QoS
+//! ([`crate::telemetry::topics`]) into MCAP channels instead of DDS publishers, stamped with
+//! simulated time (t = 0 is 0 ns), with `/clock` at every tick.
 
 use std::path::{Path, PathBuf};
 
-use super::{BagError, BagOptions, BagWriter, Durability, Qos, Reliability, Topic};
+use std::sync::Arc;
+
+use super::{BagError, BagOptions, BagWriter, Topic};
 use crate::model::running::RunningParams;
-use crate::ros::convert::{self, LoopDiagnostics};
-use crate::ros::msg::builtin_interfaces::Time;
+use crate::ros::RosMessage;
 use crate::ros::msg::diagnostic_msgs::DiagnosticArray;
-use crate::ros::msg::geometry_msgs::WrenchStamped;
-use crate::ros::msg::nav_msgs::Odometry;
-use crate::ros::msg::quartic_gait::{GaitEvent, GaitState};
+use crate::ros::msg::quartic_gait::GaitEvent;
 use crate::ros::msg::rosgraph_msgs::Clock;
-use crate::ros::msg::std_msgs::Header;
-use crate::ros::msg::tf2_msgs::TFMessage;
-use crate::rt::{Capacities, ResetPoint, RtStats, rt_pair};
+use crate::rt::{Capacities, EventRecord, ResetPoint, RtStats, rt_pair};
 use crate::sim::EventKind;
+use crate::telemetry::sink::Withheld;
+use crate::telemetry::topics::{self, TopicSpec};
+use crate::telemetry::{
+    Drain, DrainSettings, IoCounters, Stamp, TelemetrySink, TickMessages, Timebase,
+};
 
 /// What to record.
 #[derive(Clone, Debug)]
@@ -37,7 +40,7 @@ pub struct GaitBagSpec {
 }
 
 impl GaitBagSpec {
-    /// The node's defaults: 1 kHz, frame `odom`, no `/tf`, node `/quartic_gait_node`.
+    /// The node's defaults: 1 kHz, frame `odom`, no `/tf`, the node's default name.
     pub fn new(params: RunningParams, strides: usize) -> Self {
         Self {
             params,
@@ -72,18 +75,9 @@ pub enum RecordError {
     Sim(String),
 }
 
-/// Stamp of loop time `t`: round(t·1e9) ns, as the node's `StampOrigin` with origin 0.
-fn stamp(t: f64) -> Result<(Time, u64), RecordError> {
-    let ns = (t * 1e9).round();
-    if !(ns.is_finite() && (0.0..9.0e18).contains(&ns)) {
-        return Err(RecordError::Sim(format!("time {t} s has no stamp")));
-    }
-    let ns = ns as i64;
-    let time = Time::from_nanos(ns).map_err(|e| RecordError::Sim(e.to_string()))?;
-    Ok((time, ns as u64))
-}
-
-struct Topics {
+/// The bag's channels, one per topic of the node (and `/clock`), as the sink of the drain.
+struct BagSink {
+    bag: BagWriter,
     clock: Topic,
     tf: Option<Topic>,
     leg_force: Topic,
@@ -91,6 +85,103 @@ struct Topics {
     gait_state: Topic,
     gait_events: Topic,
     diagnostics: Topic,
+    apexes: usize,
+}
+
+fn add<M: RosMessage>(bag: &mut BagWriter, spec: &TopicSpec<M>) -> Result<Topic, BagError> {
+    bag.add_topic::<M>(&spec.root_name(), spec.qos)
+}
+
+/// Log time of a stamp (offline stamps start at 0).
+fn log_time(stamp: Stamp) -> Result<u64, RecordError> {
+    u64::try_from(stamp.ns)
+        .map_err(|_| RecordError::Sim(format!("stamp {} ns is before the bag's start", stamp.ns)))
+}
+
+impl BagSink {
+    fn create(mut bag: BagWriter, publish_tf: bool) -> Result<Self, BagError> {
+        Ok(Self {
+            clock: add(&mut bag, &topics::CLOCK)?,
+            tf: if publish_tf {
+                Some(add(&mut bag, &topics::TF)?)
+            } else {
+                None
+            },
+            leg_force: add(&mut bag, &topics::LEG_FORCE)?,
+            com_odom: add(&mut bag, &topics::COM_ODOM)?,
+            gait_state: add(&mut bag, &topics::GAIT_STATE)?,
+            gait_events: add(&mut bag, &topics::GAIT_EVENTS)?,
+            diagnostics: add(&mut bag, &topics::DIAGNOSTICS)?,
+            bag,
+            apexes: 0,
+        })
+    }
+
+    fn counts(&self) -> Vec<(String, u64)> {
+        let mut topics = vec![(topics::CLOCK.root_name(), self.clock)];
+        if let Some(tf) = self.tf {
+            topics.push((topics::TF.root_name(), tf));
+        }
+        topics.extend([
+            (topics::LEG_FORCE.root_name(), self.leg_force),
+            (topics::COM_ODOM.root_name(), self.com_odom),
+            (topics::GAIT_STATE.root_name(), self.gait_state),
+            (topics::GAIT_EVENTS.root_name(), self.gait_events),
+            (topics::DIAGNOSTICS.root_name(), self.diagnostics),
+        ]);
+        topics
+            .into_iter()
+            .map(|(name, t)| (name, self.bag.count(t)))
+            .collect()
+    }
+}
+
+impl TelemetrySink for BagSink {
+    type Error = RecordError;
+
+    fn tick(&mut self, m: TickMessages) -> Result<(), RecordError> {
+        let ns = log_time(m.stamp)?;
+        self.bag.write(
+            self.clock,
+            ns,
+            &Clock {
+                clock: m.stamp.time,
+            },
+        )?;
+        if let (Some(topic), Some(tf)) = (self.tf, &m.tf) {
+            self.bag.write(topic, ns, tf)?;
+        }
+        self.bag.write(self.leg_force, ns, &m.leg_force)?;
+        self.bag.write(self.com_odom, ns, &m.com_odom)?;
+        self.bag.write(self.gait_state, ns, &m.gait_state)?;
+        Ok(())
+    }
+
+    fn event(
+        &mut self,
+        record: &EventRecord,
+        message: Option<(Stamp, GaitEvent)>,
+    ) -> Result<(), RecordError> {
+        if let Some((stamp, m)) = message {
+            self.bag.write(self.gait_events, log_time(stamp)?, &m)?;
+        }
+        if record.event.kind == EventKind::Apex {
+            self.apexes += 1;
+        }
+        Ok(())
+    }
+
+    fn diagnostics(&mut self, stamp: Stamp, m: DiagnosticArray) -> Result<(), RecordError> {
+        self.bag.write(self.diagnostics, log_time(stamp)?, &m)?;
+        Ok(())
+    }
+
+    fn withheld(&mut self, t: f64, why: Withheld) -> Result<(), RecordError> {
+        Err(RecordError::Sim(match why {
+            Withheld::NoStamp => format!("time {t} s has no stamp"),
+            Withheld::NonFinite => format!("a non-finite state at t = {t} s: the model diverged"),
+        }))
+    }
 }
 
 /// Records `spec` into the new bag directory `dir`.
@@ -104,118 +195,39 @@ pub fn record(
     }
     let start =
         ResetPoint::limit_cycle(spec.params).map_err(|e| RecordError::Sim(e.to_string()))?;
-    let (mut core, mut io) = rt_pair(start, start.speed, spec.rate_hz, Capacities::default())
+    let (mut core, io) = rt_pair(start, start.speed, spec.rate_hz, Capacities::default())
         .map_err(|e| RecordError::Sim(e.to_string()))?;
-    let mut bag = BagWriter::create(dir, options)?;
-    let stream = Qos::reliable(10);
-    let topics = Topics {
-        clock: bag.add_topic::<Clock>(
-            "/clock",
-            Qos {
-                depth: 1,
-                reliability: Reliability::BestEffort,
-                ..Qos::reliable(1)
-            },
-        )?,
-        tf: if spec.publish_tf {
-            Some(bag.add_topic::<TFMessage>("/tf", Qos::reliable(100))?)
-        } else {
-            None
-        },
-        leg_force: bag.add_topic::<WrenchStamped>("/leg_force", stream)?,
-        com_odom: bag.add_topic::<Odometry>("/com_odom", stream)?,
-        gait_state: bag.add_topic::<GaitState>("/gait_state", stream)?,
-        gait_events: bag.add_topic::<GaitEvent>(
-            "/gait_events",
-            Qos {
-                durability: Durability::TransientLocal,
-                ..Qos::reliable(1000)
-            },
-        )?,
-        diagnostics: bag.add_topic::<DiagnosticArray>("/diagnostics", Qos::reliable(10))?,
+    let mut sink = BagSink::create(BagWriter::create(dir, options)?, spec.publish_tf)?;
+    let stats = io.stats.clone();
+    let mut drain = Drain::new(
+        io.samples,
+        io.events,
+        io.stats,
+        Arc::new(IoCounters::default()),
+        Timebase::Offline,
+        spec.rate_hz,
+        spec.hardware_id.clone(),
+    );
+    let settings = DrainSettings {
+        frame: spec.world_frame.clone(),
+        publish_tf: spec.publish_tf,
+        regulating: false,
     };
-    let frame = spec.world_frame.as_str();
-    let mut apexes = 0usize;
     let mut k: u64 = 0;
-    let mut next_diag = 1.0;
-    let mut window_ticks = 0u64;
-    let mut window_start = 0.0;
-    while apexes < spec.strides {
+    while sink.apexes < spec.strides {
         core.run_due(core.deadline_ns(k));
         k += 1;
-        if RtStats::get(&io.stats.faults) > 0 {
+        if RtStats::get(&stats.faults) > 0 {
             return Err(RecordError::Sim(format!(
                 "the model failed at tick {} (t = {:.6} s): it fell or lost contact; check the parameters with `quartic_gait limit-cycle`",
                 k - 1,
                 core.tick_time(k - 1)
             )));
         }
-        while let Ok(e) = io.events.pop() {
-            let (time, ns) = stamp(e.event.t)?;
-            if let Some(m) = convert::event_message(&e, time, frame) {
-                bag.write(topics.gait_events, ns, &m)?;
-            }
-            if e.event.kind == EventKind::Apex {
-                apexes += 1;
-            }
-        }
-        while let Ok(r) = io.samples.pop() {
-            let t = r.sample.t;
-            let (time, ns) = stamp(t)?;
-            bag.write(topics.clock, ns, &Clock { clock: time })?;
-            let Some((wrench, odom, state)) = convert::tick_messages(&r, time, frame) else {
-                return Err(RecordError::Sim(format!(
-                    "a non-finite state at t = {t} s: the model diverged"
-                )));
-            };
-            if let Some(tf) = topics.tf {
-                let header = Header {
-                    stamp: time,
-                    frame_id: frame.to_string(),
-                };
-                bag.write(tf, ns, &convert::tf_message(&r, &header))?;
-            }
-            bag.write(topics.leg_force, ns, &wrench)?;
-            bag.write(topics.com_odom, ns, &odom)?;
-            bag.write(topics.gait_state, ns, &state)?;
-            if t > window_start {
-                window_ticks += 1;
-            }
-            if t >= next_diag {
-                let elapsed = t - window_start;
-                let d = LoopDiagnostics {
-                    rate_hz_target: spec.rate_hz,
-                    rate_hz_achieved: if elapsed > 0.0 {
-                        window_ticks as f64 / elapsed
-                    } else {
-                        0.0
-                    },
-                    commanded_speed: r.commanded_speed,
-                    actual_speed: convert::finite_or_zero(r.sample.last_apex_speed),
-                    ..LoopDiagnostics::default()
-                };
-                let msg = convert::diagnostics_message(time, &spec.hardware_id, &d);
-                bag.write(topics.diagnostics, ns, &msg)?;
-                window_ticks = 0;
-                window_start = t;
-                next_diag += 1.0;
-            }
-        }
+        drain.drain(&mut sink, &settings)?;
     }
-    let mut counts = vec![("/clock".to_owned(), bag.count(topics.clock))];
-    if let Some(tf) = topics.tf {
-        counts.push(("/tf".into(), bag.count(tf)));
-    }
-    for (name, t) in [
-        ("/leg_force", topics.leg_force),
-        ("/com_odom", topics.com_odom),
-        ("/gait_state", topics.gait_state),
-        ("/gait_events", topics.gait_events),
-        ("/diagnostics", topics.diagnostics),
-    ] {
-        counts.push((name.to_owned(), bag.count(t)));
-    }
-    let path = bag.finish()?;
+    let counts = sink.counts();
+    let path = sink.bag.finish()?;
     Ok(GaitBagSummary {
         path,
         ticks: k,

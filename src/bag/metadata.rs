@@ -3,58 +3,7 @@
 
 use std::fmt::Write;
 
-/// QoS history.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum History {
-    /// Keep the last `depth` samples.
-    KeepLast,
-    /// Keep all.
-    KeepAll,
-}
-
-/// QoS reliability.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Reliability {
-    /// Reliable.
-    Reliable,
-    /// Best effort.
-    BestEffort,
-}
-
-/// QoS durability.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Durability {
-    /// Volatile.
-    Volatile,
-    /// Transient local.
-    TransientLocal,
-}
-
-/// An offered QoS profile as rosbag2 records it (deadline, lifespan and lease infinite,
-/// liveliness automatic).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Qos {
-    /// History kind.
-    pub history: History,
-    /// History depth.
-    pub depth: u32,
-    /// Reliability.
-    pub reliability: Reliability,
-    /// Durability.
-    pub durability: Durability,
-}
-
-impl Qos {
-    /// Reliable, volatile, keep last `depth`.
-    pub const fn reliable(depth: u32) -> Self {
-        Self {
-            history: History::KeepLast,
-            depth,
-            reliability: Reliability::Reliable,
-            durability: Durability::Volatile,
-        }
-    }
-}
+use crate::ros::qos::{Durability, History, Qos, Reliability};
 
 /// RMW_DURATION_INFINITE as rosbag2 writes it.
 const INFINITE: &str = "sec: 9223372036\n  nsec: 854775807";

@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 
 use crate::ros::{RosMessage, cdr, msgdef};
 
-pub use metadata::{Durability, History, Qos, Reliability};
+pub use crate::ros::qos::{Durability, History, Qos, Reliability};
 
 /// Bag-writing failures; each names the path and what to do.
 #[derive(Debug, thiserror::Error)]

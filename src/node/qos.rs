@@ -1,58 +1,32 @@
-//! QoS of every topic, set explicitly (ros2-client's defaults differ from ROS's).
-//!
-//! | topic | reliability | durability | history |
-//! |---|---|---|---|
-//! | `leg_force`, `com_odom`, `gait_state` | reliable (never blocks) | volatile | keep last 10 |
-//! | `gait_events` | reliable | transient local | keep last 1000 (≈ 5 min of strides) |
-//! | `/diagnostics` | reliable | volatile | keep last 10 |
-//! | `/tf` | reliable | volatile | keep last 100 |
-//! | `cmd_vel`, `cmd_amplitude` (readers) | reliable | volatile | keep last 10 |
-//! | `/clock` (reader) | best effort | volatile | keep last 1 (rclcpp's ClockQoS) |
-//!
-//! A reliable reader matches only reliable writers (DDS rules): `ros2 topic pub` and rclcpp
-//! publishers are reliable by default.
+//! The topic table's QoS ([`crate::ros::qos::Qos`]) as ros2-client profiles. Deadline,
+//! lifespan and liveliness stay ROS's defaults; a reliable writer whose history is full drops
+//! its oldest sample rather than block (`WhenFull::Fail` with keep-last history never waits).
 
 use ros2_client::QosProfile;
 use ros2_client::qos::{Durability, History, Reliability, WhenFull};
 
-const fn reliable(depth: usize, durability: Durability) -> QosProfile {
-    QosProfile::publisher_default()
-        .reliability(Reliability::Reliable {
+use crate::ros::qos::{self, Qos};
+
+/// The ros2-client profile of `q`.
+pub fn profile(q: Qos) -> QosProfile {
+    let reliability = match q.reliability {
+        qos::Reliability::Reliable => Reliability::Reliable {
             when_full: WhenFull::Fail,
-        })
-        .durability(durability)
-        .history(History::KeepLast { depth })
-}
-
-/// Per-tick streams: reliable, volatile, keep last 10.
-pub const fn stream() -> QosProfile {
-    reliable(10, Durability::Volatile)
-}
-
-/// `gait_events`: reliable, transient local, keep last 1000, so a late reader gets them all.
-pub const fn events() -> QosProfile {
-    reliable(1000, Durability::TransientLocal)
-}
-
-/// `/diagnostics`: reliable, volatile, keep last 10 (ROS's default).
-pub const fn diagnostics() -> QosProfile {
-    reliable(10, Durability::Volatile)
-}
-
-/// `/tf`: reliable, volatile, keep last 100 (tf2's broadcaster).
-pub const fn tf() -> QosProfile {
-    reliable(100, Durability::Volatile)
-}
-
-/// Command readers: reliable, volatile, keep last 10 (ROS's default).
-pub const fn commands() -> QosProfile {
-    reliable(10, Durability::Volatile)
-}
-
-/// `/clock` reader: best effort, keep last 1 (matches reliable and best-effort clocks).
-pub const fn clock() -> QosProfile {
+        },
+        qos::Reliability::BestEffort => Reliability::BestEffort,
+    };
+    let durability = match q.durability {
+        qos::Durability::Volatile => Durability::Volatile,
+        qos::Durability::TransientLocal => Durability::TransientLocal,
+    };
+    let history = match q.history {
+        qos::History::KeepLast => History::KeepLast {
+            depth: q.depth as usize,
+        },
+        qos::History::KeepAll => History::KeepAll,
+    };
     QosProfile::subscription_default()
-        .reliability(Reliability::BestEffort)
-        .durability(Durability::Volatile)
-        .history(History::KeepLast { depth: 1 })
+        .reliability(reliability)
+        .durability(durability)
+        .history(history)
 }

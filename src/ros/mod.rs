@@ -1,20 +1,21 @@
-//! The ROS 2 interface layer that needs no middleware: message structs, CDR, `.msg` parsing and
-//! REP-2011 type hashes.
+//! The ROS 2 interface layer that needs no middleware: message structs, CDR, QoS, `.msg`
+//! parsing and REP-2011 type hashes. It imports nothing of the crate above it.
 //!
 //! - [`msg`]: serde structs for the wire, one module per ROS package (`msg::geometry_msgs::Point`).
 //!   CDR is positional, so every struct lists its fields in the `.msg` order.
 //! - [`defs`]: the `.msg` texts (ours from `msg/`, the standard ones copied from ROS 2 Jazzy).
-//! - [`cdr`]: a `serde::Serializer` for plain little-endian CDR (XCDR1), as used by ROS 2 and bags.
-//! - [`convert`]: samples and events to messages (shared by the node and the bag writer).
+//! - [`cdr`]: plain little-endian CDR (XCDR1) with its encapsulation header, as used by ROS 2
+//!   and bags.
+//! - [`qos`]: QoS profiles as ROS names them.
 //! - [`msgdef`]: the concatenated definition of a type with its dependencies (rosbag2 schemas).
 //! - [`msgspec`]: a `.msg` parser; [`typehash`]: `RIHS01_…` type hashes (REP-2011).
 
 pub mod cdr;
-pub mod convert;
 pub mod defs;
 pub mod msg;
 pub mod msgdef;
 pub mod msgspec;
+pub mod qos;
 pub mod typehash;
 
 use serde::{Serialize, de::DeserializeOwned};

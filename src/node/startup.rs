@@ -3,7 +3,7 @@
 
 use crate::params::{self, ParameterSet, RosArgs};
 
-use super::config::{NodeConfig, declared_names};
+use super::parameters::{NodeConfig, declared_names};
 use super::{NODE_NAME, NodeError};
 
 /// The node's identity and configuration after the command line.

@@ -1,9 +1,7 @@
-//! Samples and events to messages: the one conversion that the node (`node::publish`) and the
-//! offline bag writer (`bag`) share, so a bag holds exactly what the node publishes.
-//! No middleware here: plain structs in, message structs out.
+//! Samples and events to messages, as the node publishes them and the bag records them: the
+//! model's sagittal plane (x, y) is the world's x–z (REP-103: x forward, z up).
 
 use crate::ros::msg::builtin_interfaces::Time;
-use crate::ros::msg::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus, KeyValue};
 use crate::ros::msg::geometry_msgs::{
     Point, Pose, PoseWithCovariance, Quaternion, Transform, TransformStamped, Twist,
     TwistWithCovariance, Vector3, Wrench, WrenchStamped,
@@ -151,95 +149,4 @@ pub fn event_message(e: &EventRecord, stamp: Time, frame: &str) -> Option<GaitEv
         foot_position: point(f(ev.foot.x), f(ev.foot.y)),
         touchdown_angle: f(ev.touchdown_angle),
     })
-}
-
-/// What one `/diagnostics` window reports (README "Topics and QoS" lists the keys).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct LoopDiagnostics {
-    /// Target tick rate [Hz].
-    pub rate_hz_target: f64,
-    /// Achieved tick rate over the window [Hz].
-    pub rate_hz_achieved: f64,
-    /// Wake-up lateness p50 [µs].
-    pub jitter_p50_us: f64,
-    /// Wake-up lateness p99 [µs].
-    pub jitter_p99_us: f64,
-    /// Wake-up lateness max [µs].
-    pub jitter_max_us: f64,
-    /// Compute time p50 [µs].
-    pub compute_p50_us: f64,
-    /// Compute time p99 [µs].
-    pub compute_p99_us: f64,
-    /// Overruns so far.
-    pub overruns: u64,
-    /// Samples dropped so far.
-    pub dropped_samples: u64,
-    /// Events dropped so far.
-    pub dropped_events: u64,
-    /// Rejected commands so far.
-    pub rejected_commands: u64,
-    /// Faults so far.
-    pub faults: u64,
-    /// Commanded speed [m/s].
-    pub commanded_speed: f64,
-    /// Speed at the last apex [m/s].
-    pub actual_speed: f64,
-    /// Failed publish calls so far.
-    pub publish_errors: u64,
-    /// Whether `cmd_vel` speed regulation is on.
-    pub speed_regulation: bool,
-    /// Strides whose δ the speed controller set, so far.
-    pub regulated_strides: u64,
-}
-
-/// The `/diagnostics` message: one status `"<hardware_id>: loop"`, WARN if the achieved rate
-/// is more than 1 % off target or anything was dropped.
-pub fn diagnostics_message(stamp: Time, hardware_id: &str, d: &LoopDiagnostics) -> DiagnosticArray {
-    let ok_rate = (d.rate_hz_achieved - d.rate_hz_target).abs() <= 0.01 * d.rate_hz_target;
-    let (level, message) = if !ok_rate {
-        (DiagnosticStatus::WARN, "tick rate off target")
-    } else if d.dropped_samples + d.dropped_events > 0 {
-        (DiagnosticStatus::WARN, "samples or events dropped")
-    } else {
-        (DiagnosticStatus::OK, "running")
-    };
-    let kv = |k: &str, v: String| KeyValue {
-        key: k.into(),
-        value: v,
-    };
-    let status = DiagnosticStatus {
-        level,
-        name: format!("{hardware_id}: loop"),
-        message: message.into(),
-        hardware_id: hardware_id.to_string(),
-        values: vec![
-            kv("rate_hz_target", format!("{}", d.rate_hz_target)),
-            kv("rate_hz_achieved", format!("{:.3}", d.rate_hz_achieved)),
-            kv("jitter_p50_us", format!("{:.1}", d.jitter_p50_us)),
-            kv("jitter_p99_us", format!("{:.1}", d.jitter_p99_us)),
-            kv("jitter_max_us", format!("{:.1}", d.jitter_max_us)),
-            kv("compute_p50_us", format!("{:.1}", d.compute_p50_us)),
-            kv("compute_p99_us", format!("{:.1}", d.compute_p99_us)),
-            kv("overruns", d.overruns.to_string()),
-            kv("dropped_samples", d.dropped_samples.to_string()),
-            kv("dropped_events", d.dropped_events.to_string()),
-            kv("rejected_commands", d.rejected_commands.to_string()),
-            kv("faults", d.faults.to_string()),
-            kv("commanded_speed", format!("{:.4}", d.commanded_speed)),
-            kv("actual_speed", format!("{:.4}", d.actual_speed)),
-            kv(
-                "speed_regulation",
-                if d.speed_regulation { "on" } else { "off" }.into(),
-            ),
-            kv("regulated_strides", d.regulated_strides.to_string()),
-            kv("publish_errors", d.publish_errors.to_string()),
-        ],
-    };
-    DiagnosticArray {
-        header: Header {
-            stamp,
-            frame_id: String::new(),
-        },
-        status: vec![status],
-    }
 }

@@ -1,0 +1,105 @@
+//! Logging from any thread of the node: to `/rosout` and stderr at or above `--log-level`,
+//! and the rate-limited warning of rejected commands.
+
+use std::sync::atomic::Ordering;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use ros2_client::ros2::LogLevel;
+use ros2_client::{NodeLoggingHandle, RosoutRaw};
+
+use super::lock;
+use crate::telemetry::IoCounters;
+
+/// Logs to `/rosout` and stderr (where rcl's console output goes), from any thread.
+pub(crate) struct Logger {
+    handle: NodeLoggingHandle,
+    min_level: u8,
+}
+
+impl Logger {
+    pub fn new(node: &ros2_client::Node, min_level: u8) -> Self {
+        Self {
+            handle: node.logging_handle(),
+            min_level,
+        }
+    }
+
+    /// Logs `msg` at `level` if at or above the `--log-level`.
+    pub fn log(&self, level: LogLevel, msg: &str) {
+        let l = level as u8;
+        if l < self.min_level {
+            return;
+        }
+        eprintln!("[{}] [{}]: {msg}", level_name(l), self.handle.base_name());
+        self.handle.rosout_raw(
+            ros2_client::builtin_interfaces::Time::now(),
+            level,
+            self.handle.base_name(),
+            msg,
+            file!(),
+            "quartic_gait_node",
+            line!(),
+        );
+    }
+}
+
+fn level_name(l: u8) -> &'static str {
+    match l {
+        0..=10 => "DEBUG",
+        11..=20 => "INFO",
+        21..=30 => "WARN",
+        31..=40 => "ERROR",
+        _ => "FATAL",
+    }
+}
+
+/// Rejected commands: counted, and warned about on `/rosout` at most once a second (with the
+/// count of the others), so a flood of bad commands cannot flood the log.
+pub(crate) struct Rejections {
+    counters: Arc<IoCounters>,
+    inner: Mutex<RejectLog>,
+}
+
+struct RejectLog {
+    log: Logger,
+    last_warn: Option<Instant>,
+    suppressed: u64,
+}
+
+impl Rejections {
+    pub fn new(counters: Arc<IoCounters>, log: Logger) -> Self {
+        Self {
+            counters,
+            inner: Mutex::new(RejectLog {
+                log,
+                last_warn: None,
+                suppressed: 0,
+            }),
+        }
+    }
+
+    /// Counts a rejected `topic` command and warns (rate-limited) with the reason.
+    pub fn reject(&self, topic: &str, why: &str) {
+        self.counters.rejected.fetch_add(1, Ordering::Relaxed);
+        let mut r = lock(&self.inner);
+        let now = Instant::now();
+        if r.last_warn
+            .is_some_and(|t| now.duration_since(t) < Duration::from_secs(1))
+        {
+            r.suppressed += 1;
+            return;
+        }
+        let more = if r.suppressed > 0 {
+            format!(" ({} more rejected since the last warning)", r.suppressed)
+        } else {
+            String::new()
+        };
+        r.log.log(
+            LogLevel::Warn,
+            &format!("rejected {topic} command: {why}{more}"),
+        );
+        r.last_warn = Some(now);
+        r.suppressed = 0;
+    }
+}

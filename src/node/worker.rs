@@ -1,0 +1,110 @@
+//! The worker thread (`qg-lc`): limit cycles by Newton shooting for each new parameter set and
+//! a speed controller for each `cmd_vel`, off the loop (tens of ms each). The latest request
+//! wins; a result is applied only if no newer request arrived meanwhile.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, mpsc};
+use std::thread::JoinHandle;
+use std::time::Duration;
+
+use ros2_client::ros2::LogLevel;
+
+use super::control::{Control, Job};
+use super::lock;
+use super::log::{Logger, Rejections};
+use crate::analysis::regulation::SpeedController;
+use crate::rt::{ResetPoint, Target};
+
+/// Starts the worker; it stops within 100 ms of `stop`.
+pub(crate) fn spawn(
+    jobs: mpsc::Receiver<Job>,
+    control: Arc<Mutex<Control>>,
+    rejections: Arc<Rejections>,
+    log: Logger,
+    stop: Arc<AtomicBool>,
+) -> std::io::Result<JoinHandle<()>> {
+    std::thread::Builder::new()
+        .name("qg-lc".into())
+        .spawn(move || {
+            while !stop.load(Ordering::Relaxed) {
+                let Ok(mut job) = jobs.recv_timeout(Duration::from_millis(100)) else {
+                    continue;
+                };
+                while let Ok(newer) = jobs.try_recv() {
+                    job = newer;
+                }
+                run_job(job, &control, &rejections, &log);
+            }
+        })
+}
+
+/// One job: computes without the lock, then applies the result if it is still current.
+fn run_job(job: Job, control: &Mutex<Control>, rejections: &Rejections, log: &Logger) {
+    let current = |c: &Control| c.generation == job.generation;
+    if let Some(v) = job.speed {
+        match SpeedController::new(&job.params, v) {
+            Ok(ctl) => {
+                let mut c = lock(control);
+                if current(&c) {
+                    c.target = Target::regulated(ctl);
+                    c.send_target();
+                    c.resets.write(ResetPoint::of_controller(&ctl));
+                    drop(c);
+                    log.log(
+                        LogLevel::Info,
+                        &format!(
+                            "speed regulation at {v} m/s: feed-forward δ = {:.5} m, d(ẋ*)/dδ = {:.3} m/s per m",
+                            ctl.gait().params.amplitude,
+                            ctl.gait().sensitivity[0]
+                        ),
+                    );
+                }
+                return;
+            }
+            Err(e) if job.from_cmd_vel => {
+                rejections.reject(
+                    "cmd_vel",
+                    &format!("{e}; the gait keeps its current amplitude"),
+                );
+                let mut c = lock(control);
+                if current(&c) {
+                    // Back to what the loop runs.
+                    c.speed_request = c.target.controller.map(|k| k.commanded());
+                }
+                return;
+            }
+            Err(e) => {
+                let mut c = lock(control);
+                if !current(&c) {
+                    return;
+                }
+                c.speed_request = None;
+                c.target = Target::fixed(job.params, c.target.commanded_speed);
+                c.send_target();
+                drop(c);
+                log.log(
+                    LogLevel::Warn,
+                    &format!(
+                        "speed regulation at {v} m/s is not possible with the new parameters ({e}); running them at their amplitude, regulation off"
+                    ),
+                );
+            }
+        }
+    }
+    match ResetPoint::limit_cycle(job.params) {
+        Ok(point) => {
+            let mut c = lock(control);
+            c.resets.write(point);
+            if current(&c) && !c.regulating() {
+                c.target.commanded_speed = point.speed;
+                c.send_target();
+            }
+        }
+        Err(e) => log.log(
+            LogLevel::Warn,
+            &format!(
+                "no limit cycle for the new parameters ({e}); a fall would reset to the previous one"
+            ),
+        ),
+    }
+}

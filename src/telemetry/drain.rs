@@ -1,0 +1,320 @@
+//! The one drain of the real-time side: pops the loop's tick and event queues, stamps and
+//! converts them, feeds a [`TelemetrySink`], and closes a `/diagnostics` window every second.
+//! The node's publishing thread and the offline recording run this same code.
+
+use std::sync::Arc;
+use std::sync::atomic::Ordering;
+use std::time::{Duration, Instant};
+
+use super::convert::{event_message, finite_or_zero, tf_message, tick_messages};
+use super::diagnostics::{LoopDiagnostics, Timing, diagnostics_message};
+use super::sink::{TelemetrySink, TickMessages, Withheld};
+use super::{IoCounters, Stamp, Timebase};
+use crate::ros::msg::std_msgs::Header;
+use crate::rt::{EventRecord, RtStats, TickRecord};
+
+/// What the drain needs to know that can change at run time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DrainSettings {
+    /// `header.frame_id` of every stamped message (`world_frame`).
+    pub frame: String,
+    /// Whether `/tf` is published.
+    pub publish_tf: bool,
+    /// Whether `cmd_vel` speed regulation is on (reported in `/diagnostics`).
+    pub regulating: bool,
+}
+
+/// What a run reports at its end (the node prints it; the benchmark reads it).
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct Summary {
+    /// Ticks drained over the run.
+    pub ticks: u64,
+    /// Steady-clock seconds from the first to the last tick drained.
+    pub elapsed_s: f64,
+    /// Mean tick rate (ticks − 1) / elapsed [Hz].
+    pub mean_rate_hz: f64,
+    /// Whether every tick index from the first to the last was seen (nothing skipped).
+    pub contiguous: bool,
+    /// Wake-up lateness p50 [µs].
+    pub wake_p50_us: f64,
+    /// Wake-up lateness p99 [µs].
+    pub wake_p99_us: f64,
+    /// Wake-up lateness max [µs].
+    pub wake_max_us: f64,
+    /// Compute-and-hand-off time p50 [µs].
+    pub compute_p50_us: f64,
+    /// Compute-and-hand-off time p99 [µs].
+    pub compute_p99_us: f64,
+    /// Overruns (caught-up ticks).
+    pub overruns: u64,
+    /// Samples dropped by the loop's queue.
+    pub sample_drops: u64,
+    /// Events dropped.
+    pub event_drops: u64,
+    /// Rejected commands.
+    pub rejected_commands: u64,
+    /// Faults (falls, model errors).
+    pub faults: u64,
+    /// Publish calls that failed.
+    pub publish_errors: u64,
+}
+
+/// The diagnostics window, on the timebase's clock.
+enum Window {
+    /// Every second of steady time, with the loop's wake-up and compute histograms.
+    Live {
+        timing: Box<Timing>,
+        start: Instant,
+        next: Instant,
+    },
+    /// Every second of loop time; ticks counted after the window's start.
+    Offline { ticks: u64, start: f64, next: f64 },
+}
+
+/// Drains the loop's queues into a sink.
+pub struct Drain {
+    samples: rtrb::Consumer<TickRecord>,
+    events: rtrb::Consumer<EventRecord>,
+    stats: Arc<RtStats>,
+    counters: Arc<IoCounters>,
+    timebase: Timebase,
+    rate_hz: f64,
+    hardware_id: String,
+    window: Window,
+    total: Option<Timing>,
+    first: Option<(u64, Instant)>,
+    last: Option<(u64, Instant)>,
+    contiguous: bool,
+    last_sample: Option<TickRecord>,
+}
+
+impl Drain {
+    /// A drain of the loop's queues; `hardware_id` names the node in `/diagnostics`.
+    pub fn new(
+        samples: rtrb::Consumer<TickRecord>,
+        events: rtrb::Consumer<EventRecord>,
+        stats: Arc<RtStats>,
+        counters: Arc<IoCounters>,
+        timebase: Timebase,
+        rate_hz: f64,
+        hardware_id: String,
+    ) -> Self {
+        let now = Instant::now();
+        let (window, total) = match (&timebase, Timing::new()) {
+            (Timebase::Live(_), Some(timing)) => (
+                Window::Live {
+                    timing: Box::new(timing),
+                    start: now,
+                    next: now + Duration::from_secs(1),
+                },
+                Timing::new(),
+            ),
+            _ => (
+                Window::Offline {
+                    ticks: 0,
+                    start: 0.0,
+                    next: 1.0,
+                },
+                None,
+            ),
+        };
+        Self {
+            samples,
+            events,
+            stats,
+            counters,
+            timebase,
+            rate_hz,
+            hardware_id,
+            window,
+            total,
+            first: None,
+            last: None,
+            contiguous: true,
+            last_sample: None,
+        }
+    }
+
+    /// Pops everything queued, events first, then ticks, and hands it to `sink`; closes the
+    /// diagnostics window when it is due.
+    pub fn drain<S: TelemetrySink>(
+        &mut self,
+        sink: &mut S,
+        settings: &DrainSettings,
+    ) -> Result<(), S::Error> {
+        let frame = settings.frame.as_str();
+        while let Ok(e) = self.events.pop() {
+            let message = match self.timebase.stamp(e.event.t) {
+                Some(stamp) => event_message(&e, stamp.time, frame).map(|m| (stamp, m)),
+                None => {
+                    sink.withheld(e.event.t, Withheld::NoStamp)?;
+                    None
+                }
+            };
+            sink.event(&e, message)?;
+        }
+        while let Ok(r) = self.samples.pop() {
+            self.account(&r);
+            let t = r.sample.t;
+            let Some(stamp) = self.timebase.stamp(t) else {
+                sink.withheld(t, Withheld::NoStamp)?;
+                continue;
+            };
+            match tick_messages(&r, stamp.time, frame) {
+                Some((leg_force, com_odom, gait_state)) => {
+                    let tf = settings.publish_tf.then(|| {
+                        let header = Header {
+                            stamp: stamp.time,
+                            frame_id: frame.to_owned(),
+                        };
+                        tf_message(&r, &header)
+                    });
+                    sink.tick(TickMessages {
+                        stamp,
+                        leg_force,
+                        com_odom,
+                        gait_state,
+                        tf,
+                    })?;
+                }
+                None => sink.withheld(t, Withheld::NonFinite)?,
+            }
+            if let Window::Offline { next, .. } = self.window
+                && t >= next
+            {
+                let d = self.close_window(settings, t);
+                let msg = diagnostics_message(stamp.time, &self.hardware_id, &d);
+                sink.diagnostics(stamp, msg)?;
+            }
+        }
+        if let Window::Live { next, .. } = self.window
+            && Instant::now() >= next
+        {
+            let d = self.close_window(settings, 0.0);
+            if let Some(time) = self.timebase.now() {
+                let msg = diagnostics_message(time, &self.hardware_id, &d);
+                let stamp = Stamp {
+                    time,
+                    ns: time.as_nanos(),
+                };
+                sink.diagnostics(stamp, msg)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Bookkeeping of one drained tick: contiguity, the run's span, the window.
+    fn account(&mut self, r: &TickRecord) {
+        match &mut self.window {
+            Window::Live { timing, .. } => {
+                let now = Instant::now();
+                if let Some((k, _)) = self.last {
+                    self.contiguous &= r.k == k + 1 || RtStats::get(&self.stats.sample_drops) > 0;
+                }
+                if self.first.is_none() {
+                    self.first = Some((r.k, now));
+                }
+                self.last = Some((r.k, now));
+                timing.record(r);
+                if let Some(total) = &mut self.total {
+                    total.record(r);
+                }
+            }
+            Window::Offline { ticks, start, .. } => {
+                if r.sample.t > *start {
+                    *ticks += 1;
+                }
+            }
+        }
+        self.last_sample = Some(*r);
+    }
+
+    /// The diagnostics of the window that ends now (loop time `t` offline), and a new window.
+    fn close_window(&mut self, settings: &DrainSettings, t: f64) -> LoopDiagnostics {
+        let (commanded_speed, actual_speed) = self
+            .last_sample
+            .map(|r| (r.commanded_speed, finite_or_zero(r.sample.last_apex_speed)))
+            .unwrap_or((0.0, 0.0));
+        let mut d = LoopDiagnostics {
+            rate_hz_target: self.rate_hz,
+            commanded_speed,
+            actual_speed,
+            speed_regulation: settings.regulating,
+            overruns: RtStats::get(&self.stats.overruns),
+            dropped_samples: RtStats::get(&self.stats.sample_drops),
+            dropped_events: RtStats::get(&self.stats.event_drops),
+            faults: RtStats::get(&self.stats.faults),
+            regulated_strides: RtStats::get(&self.stats.regulated_strides),
+            rejected_commands: self.counters.rejected.load(Ordering::Relaxed),
+            publish_errors: self.counters.publish_errors.load(Ordering::Relaxed),
+            ..LoopDiagnostics::default()
+        };
+        match &mut self.window {
+            Window::Live {
+                timing,
+                start,
+                next,
+            } => {
+                let elapsed = start.elapsed().as_secs_f64();
+                d.rate_hz_achieved = if elapsed > 0.0 {
+                    timing.ticks as f64 / elapsed
+                } else {
+                    0.0
+                };
+                d.jitter_p50_us = Timing::us(&timing.wake, 0.5);
+                d.jitter_p99_us = Timing::us(&timing.wake, 0.99);
+                d.jitter_max_us = Timing::max_us(&timing.wake);
+                d.compute_p50_us = Timing::us(&timing.compute, 0.5);
+                d.compute_p99_us = Timing::us(&timing.compute, 0.99);
+                timing.reset();
+                *start = Instant::now();
+                *next += Duration::from_secs(1);
+                if *next < Instant::now() {
+                    *next = Instant::now() + Duration::from_secs(1);
+                }
+            }
+            Window::Offline { ticks, start, next } => {
+                let elapsed = t - *start;
+                d.rate_hz_achieved = if elapsed > 0.0 {
+                    *ticks as f64 / elapsed
+                } else {
+                    0.0
+                };
+                *ticks = 0;
+                *start = t;
+                *next += 1.0;
+            }
+        }
+        d
+    }
+
+    /// The run so far: span, rate, timing and counters.
+    pub fn summary(&self) -> Summary {
+        let (ticks, elapsed_s) = match (self.first, self.last) {
+            (Some((k0, t0)), Some((k1, t1))) => (k1 - k0 + 1, (t1 - t0).as_secs_f64()),
+            _ => (0, 0.0),
+        };
+        let q = |f: fn(&Timing) -> f64| self.total.as_ref().map_or(0.0, f);
+        Summary {
+            ticks,
+            elapsed_s,
+            mean_rate_hz: if elapsed_s > 0.0 {
+                (ticks.saturating_sub(1)) as f64 / elapsed_s
+            } else {
+                0.0
+            },
+            contiguous: self.contiguous,
+            wake_p50_us: q(|t| Timing::us(&t.wake, 0.5)),
+            wake_p99_us: q(|t| Timing::us(&t.wake, 0.99)),
+            wake_max_us: q(|t| Timing::max_us(&t.wake)),
+            compute_p50_us: q(|t| Timing::us(&t.compute, 0.5)),
+            compute_p99_us: q(|t| Timing::us(&t.compute, 0.99)),
+            overruns: RtStats::get(&self.stats.overruns),
+            sample_drops: RtStats::get(&self.stats.sample_drops),
+            event_drops: RtStats::get(&self.stats.event_drops),
+            rejected_commands: self.counters.rejected.load(Ordering::Relaxed),
+            faults: RtStats::get(&self.stats.faults),
+            publish_errors: self.counters.publish_errors.load(Ordering::Relaxed),
+        }
+    }
+}
