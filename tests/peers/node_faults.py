@@ -94,7 +94,7 @@ def test_invalid_value_says_why():
 
 def test_params_file_namespace_and_remap_are_applied():
     with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
-        f.write("/robot/quartic_gait:\n  ros__parameters:\n    amplitude: 0.13\n    world_frame: world\n"
+        f.write("/robot/quartic_gait_node:\n  ros__parameters:\n    amplitude: 0.13\n    world_frame: world\n"
                 "    publish_tf: true\n")
         path = f.name
     peer = q.Peer()

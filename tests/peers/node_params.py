@@ -9,7 +9,7 @@ import time
 
 import qg_peer as q
 
-NODE = "quartic_gait"
+NODE = "quartic_gait_node"
 
 
 class Service:
