@@ -7,6 +7,15 @@
 #   u     = (com_position - foot_position) / leg_length
 #   force = (stiffness * compression + damping * compression_rate) * u
 # In flight the leg is unloaded: force is zero.
+#
+# Anchoring a robot (impedance control): evaluate the same law on the robot's own leg, with
+# s = rest_length - (robot's hip-to-foot length) and ds/dt its rate, in stance:
+#   F_leg(s, ds/dt) = stiffness * s + damping_coefficient * (s^4 / amplitude^2 - s^2) * ds/dt
+# along the leg, pushing the body away from the foot (eq. (15) of the quartic paper). In flight,
+# place the leg along the VBLA direction of the robot's own CoM velocity v (eq. (13)):
+#   o = (1 - vbla_mu) * v - vbla_mu * gravity * z_hat,   foot = com + rest_length * o / |o|
+# Take the values at your own touchdown and hold them through the stance: the node changes
+# amplitude at the template's apex, which need not fall in your flight.
 
 # Gait phase.
 uint8 PHASE_FLIGHT=0
@@ -50,6 +59,12 @@ float64 damping
 float64 amplitude
 # Energy regulation gain epsilon [1/m^2].
 float64 energy_regulation
+# Damping coefficient c = m * omega * epsilon [N*s/m^3]: damping = c * (s^4 / amplitude^2 - s^2).
+float64 damping_coefficient
+# Leg placement (VBLA) parameter mu, eq. (13).
+float64 vbla_mu
+# Gravity g [m/s^2] of the model (the VBLA direction uses it).
+float64 gravity
 
 # Commanded forward speed [m/s].
 float64 commanded_speed

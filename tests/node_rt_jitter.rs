@@ -41,6 +41,7 @@ fn caps() -> Capacities {
     Capacities {
         samples: TICKS as usize + 16,
         events: 4096,
+        ..Capacities::default()
     }
 }
 

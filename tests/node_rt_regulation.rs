@@ -29,6 +29,7 @@ fn stepped_from(m: RunningParams, from: f64, to: f64) -> (RtCore, RtIo, SpeedCon
     let caps = Capacities {
         samples: 64,
         events: 4096,
+        ..Capacities::default()
     };
     let (core, mut io) = rt_pair(start, from, RATE, caps).expect("core");
     let mut to_ctl = ctl;

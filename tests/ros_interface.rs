@@ -109,6 +109,9 @@ fn gait_state(g: &mut Gen) -> GaitState {
         damping: f64::MIN_POSITIVE / 4.0, // subnormal
         amplitude: g.f(),
         energy_regulation: g.f(),
+        damping_coefficient: g.f(),
+        vbla_mu: g.f(),
+        gravity: g.f(),
         commanded_speed: g.f(),
         last_apex_speed: f64::MAX,
     }
@@ -126,6 +129,8 @@ fn gait_event(g: &mut Gen) -> GaitEvent {
         com_velocity: g.vector(),
         foot_position: g.point(),
         touchdown_angle: g.f(),
+        position_correction: g.vector(),
+        velocity_correction: g.vector(),
     }
 }
 
@@ -578,6 +583,7 @@ fn msg_constants_equal_rust_constants() {
             ("LIFTOFF", GaitEvent::LIFTOFF),
             ("APEX", GaitEvent::APEX),
             ("FALL", GaitEvent::FALL),
+            ("RESYNC", GaitEvent::RESYNC),
         ]
         .map(|(n, v)| (n.to_owned(), v.to_string()))
     );
@@ -739,8 +745,8 @@ fn gait_state_cdr_layout_by_hand() {
     assert_eq!(body[18], 1);
     assert_eq!(body[19..24], [0; 5]);
     assert_eq!(body[24..32], 0x0102_0304_0506_0708u64.to_le_bytes());
-    // Then 9 + 3 + 3 + 7 float64 (com, vel, foot, 3 leg, force, 7 impedance/speeds).
-    assert_eq!(body.len(), 32 + 8 * (9 + 3 + 3 + 7));
+    // Then 9 + 3 + 3 + 10 float64 (com, vel, foot, 3 leg, force, 10 impedance/speeds).
+    assert_eq!(body.len(), 32 + 8 * (9 + 3 + 3 + 10));
     assert_eq!(body[body.len() - 8..], f64::MAX.to_le_bytes());
 }
 
@@ -843,11 +849,11 @@ fn known_jazzy_type_hashes() {
     // Ours, pinned: a change here is an interface change of the package (update deliberately).
     assert_eq!(
         GaitState::type_hash().unwrap(),
-        "RIHS01_77bcccc30a6ab4dad9eeb3c2ec265bf66137a90499d00ea13aeeb175f6f7bb4f"
+        "RIHS01_5b9c16cf5019deb3a83db7ba103e091edf721db3f81e0bbfc11d503d9a4ef3e1"
     );
     assert_eq!(
         GaitEvent::type_hash().unwrap(),
-        "RIHS01_383a992b190eeafa12d45accf72a8ce93e5d460b1fa28c4159d245848570569a"
+        "RIHS01_5375c202c423715cb0114018a746c428387a0411f1cda6b7315b00281f363bd6"
     );
     assert_eq!(
         Header::type_hash().unwrap(),

@@ -165,7 +165,7 @@ impl TelemetrySink for BagSink {
         if let Some((stamp, m)) = message {
             self.bag.write(self.gait_events, log_time(stamp)?, &m)?;
         }
-        if record.event.kind == EventKind::Apex {
+        if record.event.kind == EventKind::Apex && record.resync.is_none() {
             self.apexes += 1;
         }
         Ok(())
@@ -212,6 +212,7 @@ pub fn record(
         frame: spec.world_frame.clone(),
         publish_tf: spec.publish_tf,
         regulating: false,
+        feedback: None,
     };
     let mut k: u64 = 0;
     while sink.apexes < spec.strides {

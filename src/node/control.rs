@@ -51,7 +51,9 @@ impl Control {
         self.target.controller.is_some()
     }
 
+    /// Writes the target to the loop's slot, with the configured feedback.
     pub fn send_target(&mut self) {
+        self.target.feedback = self.config.feedback;
         self.targets.write(self.target);
     }
 
@@ -69,6 +71,7 @@ impl Control {
     /// model parameters under regulation rebuild the controller for them (the current one runs
     /// until then).
     pub fn apply(&mut self, new: NodeConfig) {
+        let feedback_changed = new.feedback != self.config.feedback;
         if new.model != self.config.model {
             if new.model.amplitude != self.config.model.amplitude {
                 self.speed_request = None;
@@ -77,12 +80,16 @@ impl Control {
                 Some(v) => self.submit(new.model, Some(v), false),
                 None => {
                     self.target = Target::fixed(new.model, self.target.commanded_speed);
+                    self.config.feedback = new.feedback;
                     self.send_target();
                     self.submit(new.model, None, false);
                 }
             }
         }
         self.config = new;
+        if feedback_changed {
+            self.send_target();
+        }
     }
 
     /// An accepted `cmd_amplitude`: δ fixed from the next apex, speed regulation off (also when

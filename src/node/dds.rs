@@ -225,6 +225,7 @@ impl PublishLoop {
                     frame: c.config.world_frame.clone(),
                     publish_tf: c.config.publish_tf,
                     regulating: c.regulating(),
+                    feedback: Some(c.config.feedback.mode),
                 }
             };
             let Ok(()) = self.drain.drain(&mut self.sink, &settings);

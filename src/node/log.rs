@@ -54,24 +54,22 @@ fn level_name(l: u8) -> &'static str {
     }
 }
 
-/// Rejected commands: counted, and warned about on `/rosout` at most once a second (with the
-/// count of the others), so a flood of bad commands cannot flood the log.
-pub(crate) struct Rejections {
-    counters: Arc<IoCounters>,
-    inner: Mutex<RejectLog>,
+/// A warning that repeats is logged at most once a second, with the count of the ones it
+/// held back, so a flood of bad input cannot flood the log.
+pub(crate) struct WarnLimiter {
+    inner: Mutex<LimiterState>,
 }
 
-struct RejectLog {
+struct LimiterState {
     log: Logger,
     last_warn: Option<Instant>,
     suppressed: u64,
 }
 
-impl Rejections {
-    pub fn new(counters: Arc<IoCounters>, log: Logger) -> Self {
+impl WarnLimiter {
+    pub fn new(log: Logger) -> Self {
         Self {
-            counters,
-            inner: Mutex::new(RejectLog {
+            inner: Mutex::new(LimiterState {
                 log,
                 last_warn: None,
                 suppressed: 0,
@@ -79,9 +77,8 @@ impl Rejections {
         }
     }
 
-    /// Counts a rejected `topic` command and warns (rate-limited) with the reason.
-    pub fn reject(&self, topic: &str, why: &str) {
-        self.counters.rejected.fetch_add(1, Ordering::Relaxed);
+    /// Warns `msg` (with "(N more … since the last warning)" appended), or holds it back.
+    pub fn warn(&self, msg: &str, what_more: &str) {
         let mut r = lock(&self.inner);
         let now = Instant::now();
         if r.last_warn
@@ -91,15 +88,37 @@ impl Rejections {
             return;
         }
         let more = if r.suppressed > 0 {
-            format!(" ({} more rejected since the last warning)", r.suppressed)
+            format!(
+                " ({} more {what_more} since the last warning)",
+                r.suppressed
+            )
         } else {
             String::new()
         };
-        r.log.log(
-            LogLevel::Warn,
-            &format!("rejected {topic} command: {why}{more}"),
-        );
+        r.log.log(LogLevel::Warn, &format!("{msg}{more}"));
         r.last_warn = Some(now);
         r.suppressed = 0;
+    }
+}
+
+/// Rejected commands: counted, and warned about at most once a second.
+pub(crate) struct Rejections {
+    counters: Arc<IoCounters>,
+    limiter: WarnLimiter,
+}
+
+impl Rejections {
+    pub fn new(counters: Arc<IoCounters>, log: Logger) -> Self {
+        Self {
+            counters,
+            limiter: WarnLimiter::new(log),
+        }
+    }
+
+    /// Counts a rejected `topic` command and warns (rate-limited) with the reason.
+    pub fn reject(&self, topic: &str, why: &str) {
+        self.counters.rejected.fetch_add(1, Ordering::Relaxed);
+        self.limiter
+            .warn(&format!("rejected {topic} command: {why}"), "rejected");
     }
 }

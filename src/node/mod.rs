@@ -20,6 +20,7 @@ mod control;
 mod dds;
 mod env;
 mod log;
+mod measured;
 pub mod parameters;
 pub mod qos;
 mod run;

@@ -3,7 +3,7 @@
 use ros2_client::ParameterValue;
 
 use crate::model::running::{PARAMETER_NAMES, RunningParams};
-use crate::rt::SpeedLimits;
+use crate::rt::{FeedbackMode, FeedbackSettings, SpeedLimits};
 
 /// Parameters that only take effect at start-up; a run-time change to another value is refused.
 pub const READ_ONLY: [&str; 4] = [
@@ -14,7 +14,7 @@ pub const READ_ONLY: [&str; 4] = [
 ];
 
 /// The node's own parameters (besides the model's [`PARAMETER_NAMES`]).
-pub const NODE_PARAMETERS: [&str; 8] = [
+pub const NODE_PARAMETERS: [&str; 10] = [
     "rate_hz",
     "world_frame",
     "use_sim_time",
@@ -23,6 +23,8 @@ pub const NODE_PARAMETERS: [&str; 8] = [
     "realtime_priority",
     "lock_memory",
     "publish_tf",
+    "feedback",
+    "feedback_integral_gain",
 ];
 
 /// Every declared parameter name.
@@ -52,6 +54,9 @@ pub struct NodeConfig {
     pub lock_memory: bool,
     /// Publish `/tf` world_frame → `com`.
     pub publish_tf: bool,
+    /// What the loop does with the robot's `measured_odom` (`feedback`,
+    /// `feedback_integral_gain`).
+    pub feedback: FeedbackSettings,
 }
 
 impl Default for NodeConfig {
@@ -68,6 +73,7 @@ impl Default for NodeConfig {
             realtime_priority: 0,
             lock_memory: false,
             publish_tf: false,
+            feedback: FeedbackSettings::default(),
         }
     }
 }
@@ -116,6 +122,11 @@ impl NodeConfig {
             ),
             ("lock_memory", ParameterValue::Boolean(self.lock_memory)),
             ("publish_tf", ParameterValue::Boolean(self.publish_tf)),
+            (
+                "feedback",
+                ParameterValue::String(self.feedback.mode.name().into()),
+            ),
+            ("feedback_integral_gain", d(self.feedback.integral_gain)),
         ]
     }
 
@@ -156,6 +167,19 @@ impl NodeConfig {
             },
             "lock_memory" => c.lock_memory = as_bool(name, value)?,
             "publish_tf" => c.publish_tf = as_bool(name, value)?,
+            "feedback" => {
+                c.feedback.mode = match value {
+                    ParameterValue::String(s) => FeedbackMode::parse(s),
+                    _ => None,
+                }
+                .ok_or_else(|| {
+                    format!(
+                        "parameter `feedback` must be one of {}, got {value:?}",
+                        FeedbackMode::NAMES.join(", ")
+                    )
+                })?
+            }
+            "feedback_integral_gain" => c.feedback.integral_gain = as_f64(name, value)?,
             _ => return Err(format!("unknown parameter `{name}`")),
         }
         c.check()?;
@@ -197,6 +221,12 @@ impl NodeConfig {
             return Err(format!(
                 "parameter `max_speed` = {} is invalid: must be finite and ≥ min_speed = {}",
                 l.max_speed, l.min_speed
+            ));
+        }
+        let k = self.feedback.integral_gain;
+        if !(k.is_finite() && (0.0..=10.0).contains(&k)) {
+            return Err(format!(
+                "parameter `feedback_integral_gain` = {k} is invalid: must be in [0, 10] per stride"
             ));
         }
         if self.world_frame.is_empty() || self.world_frame.contains(char::is_whitespace) {

@@ -15,7 +15,8 @@ use ros2_client::{Context, ContextOptions, NodeName, NodeOptions};
 
 use super::control::{Commands, Control, Job};
 use super::dds::{PublishLoop, Publishers, TopicFactory};
-use super::log::{Logger, Rejections};
+use super::log::{Logger, Rejections, WarnLimiter};
+use super::measured::MeasuredInput;
 use super::startup::{Startup, startup};
 use super::{DdsEnv, NodeError, dds_error, lock, worker};
 use crate::rt::{
@@ -102,6 +103,7 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
     let cmd_vel = factory.subscription(&topics::CMD_VEL)?;
     let cmd_amplitude = factory.subscription(&topics::CMD_AMPLITUDE)?;
     let clock_sub = factory.subscription(&topics::CLOCK)?;
+    let odom_sub = factory.subscription(&topics::MEASURED_ODOM)?;
 
     let stop = Arc::new(AtomicBool::new(false));
     for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
@@ -137,6 +139,14 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
     }
 
     let counters = Arc::new(IoCounters::default());
+    let mut measured = MeasuredInput {
+        queue: io.measured,
+        origin: origin.clone(),
+        control: control.clone(),
+        counters: counters.clone(),
+        warnings: WarnLimiter::new(Logger::new(&node, min_level)),
+        last_t: None,
+    };
     let rejections = Arc::new(Rejections::new(
         counters.clone(),
         Logger::new(&node, min_level),
@@ -194,6 +204,7 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
         let mut vel = pin!(cmd_vel.async_stream());
         let mut amp = pin!(cmd_amplitude.async_stream());
         let mut clk = pin!(clock_sub.async_stream());
+        let mut odom = pin!(odom_sub.async_stream());
         let mut ticker = smol::Timer::interval(Duration::from_millis(100));
         loop {
             futures::select! {
@@ -202,6 +213,9 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
                 }
                 m = amp.select_next_some() => {
                     if let Ok((m, _)) = m { commands.amplitude(m.data); }
+                }
+                m = odom.select_next_some() => {
+                    if let Ok((m, _)) = m { measured.take(&m); }
                 }
                 m = clk.select_next_some() => {
                     if let (Ok((m, _)), Some(feed)) = (m, &sim_feed) { feed.set(m.clock.as_nanos()); }

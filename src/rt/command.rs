@@ -1,5 +1,6 @@
 //! Command checks, done on the I/O side so that a bad value never reaches the model.
 
+use super::feedback::FeedbackSettings;
 use crate::analysis::regulation::SpeedController;
 use crate::analysis::{AnalysisError, fixed_point};
 use crate::model::ModelError;
@@ -81,6 +82,8 @@ pub struct Target {
     /// `controller.amplitude(speed, height)` (a few flops, no allocation). `None`: δ stays at
     /// `params.amplitude`. Built off the loop (`SpeedController::new`, tens of ms).
     pub controller: Option<SpeedController>,
+    /// What the loop does with the robot's measured state.
+    pub feedback: FeedbackSettings,
 }
 
 impl Target {
@@ -90,6 +93,7 @@ impl Target {
             params,
             commanded_speed,
             controller: None,
+            feedback: FeedbackSettings::default(),
         }
     }
 
@@ -100,6 +104,7 @@ impl Target {
             params: controller.gait().params,
             commanded_speed: controller.commanded(),
             controller: Some(controller),
+            feedback: FeedbackSettings::default(),
         }
     }
 }

@@ -1,6 +1,8 @@
 //! The loop's work, without a thread or clock: [`RtCore::run_due`] processes every tick whose
 //! deadline has passed, so a test can drive it with any time sequence.
 
+mod feedback_loop;
+
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -10,7 +12,11 @@ use crate::model::running::RunningParams;
 use crate::sim::{Event, EventBuffer, EventKind, EventSink, RunningSim, Sample, SimError};
 
 use super::command::{ResetPoint, Target};
+use super::feedback::{
+    ApexDetector, FeedbackSettings, MeasuredApex, MeasuredRegulator, MeasuredState,
+};
 use super::handoff::{SlotReader, SlotWriter, latest_slot, queue};
+use crate::math::Vec2;
 
 /// Most ticks processed in one [`RtCore::run_due`] call; the rest follow in the next call, so
 /// no tick is skipped, only delayed.
@@ -73,8 +79,10 @@ pub struct TickRecord {
     pub k: u64,
     /// Model state at t_k (`sample.t` = t_k, seconds since the loop's origin).
     pub sample: Sample,
-    /// Commanded forward speed [m/s].
+    /// Commanded forward speed (m/s).
     pub commanded_speed: f64,
+    /// The model parameters of the stride in progress (δ as regulated for it).
+    pub params: RunningParams,
     /// How late the wake-up that processed this tick was, after t_k [ns].
     pub lateness_ns: i64,
     /// Compute and hand-off time of this tick [ns].
@@ -91,6 +99,18 @@ pub struct EventRecord {
     pub event: Event,
     /// Set on the `Fall` event that a fault produced; the model was reset after it.
     pub fault: Option<Fault>,
+    /// Set when the template restarted from the robot's measured apex (`event` is that apex,
+    /// of kind `Apex`): measured minus template state at the resync.
+    pub resync: Option<ResyncCorrection>,
+}
+
+/// Measured minus template centre of mass at a resync, in the sagittal plane (x, height).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ResyncCorrection {
+    /// Position correction (m).
+    pub position: Vec2,
+    /// Velocity correction (m/s).
+    pub velocity: Vec2,
 }
 
 /// Counters shared with the I/O side (relaxed atomics; the loop only increments).
@@ -111,15 +131,43 @@ pub struct RtStats {
     pub refused_targets: AtomicU64,
     /// Apexes at which the speed controller set δ for the coming stride.
     pub regulated_strides: AtomicU64,
+    /// Measured states taken by the loop.
+    pub measured_samples: AtomicU64,
+    /// Measured states refused by the loop (not later than the one before).
+    pub measured_out_of_order: AtomicU64,
+    /// Apexes found in the measured states.
+    pub measured_apexes: AtomicU64,
+    /// Speed of the last measured apex (m/s), as `f64::to_bits` (NaN before the first).
+    pub measured_apex_speed: AtomicU64,
+    /// Times the feedback went stale (no measured state for `STALE_AFTER`).
+    pub feedback_stale: AtomicU64,
+    /// 1 while the feedback is live (a mode is set and measured states are fresh), else 0.
+    pub feedback_live: AtomicU64,
+    /// Resyncs made.
+    pub resyncs: AtomicU64,
+    /// Size of the last resync's position correction (m), as `f64::to_bits`.
+    pub resync_correction: AtomicU64,
 }
 
 impl RtStats {
+    fn new() -> Self {
+        let s = Self::default();
+        Self::set_f64(&s.measured_apex_speed, f64::NAN);
+        s
+    }
     fn add(counter: &AtomicU64, n: u64) {
         counter.fetch_add(n, Ordering::Relaxed);
+    }
+    fn set_f64(slot: &AtomicU64, v: f64) {
+        slot.store(v.to_bits(), Ordering::Relaxed);
     }
     /// Reads a counter.
     pub fn get(counter: &AtomicU64) -> u64 {
         counter.load(Ordering::Relaxed)
+    }
+    /// Reads a value stored as `f64::to_bits`.
+    pub fn get_f64(slot: &AtomicU64) -> f64 {
+        f64::from_bits(slot.load(Ordering::Relaxed))
     }
 }
 
@@ -130,6 +178,8 @@ pub struct Capacities {
     pub samples: usize,
     /// Events.
     pub events: usize,
+    /// Measured states (at 1 kHz, 256 is a quarter second).
+    pub measured: usize,
 }
 
 impl Default for Capacities {
@@ -137,6 +187,7 @@ impl Default for Capacities {
         Self {
             samples: 4096,
             events: 1024,
+            measured: 256,
         }
     }
 }
@@ -151,6 +202,8 @@ pub struct RtIo {
     pub targets: SlotWriter<Target>,
     /// Where to restart after a fault.
     pub resets: SlotWriter<ResetPoint>,
+    /// The robot's measured states, in time order (checked first: `telemetry::measured`).
+    pub measured: rtrb::Producer<MeasuredState>,
     /// Counters.
     pub stats: Arc<RtStats>,
 }
@@ -173,7 +226,25 @@ pub struct RtCore {
     events: rtrb::Producer<EventRecord>,
     targets: SlotReader<Target>,
     resets: SlotReader<ResetPoint>,
+    measured: rtrb::Consumer<MeasuredState>,
+    feedback: FeedbackState,
     stats: Arc<RtStats>,
+}
+
+/// The loop's side of the feedback (see [`super::feedback`]).
+#[derive(Clone, Copy, Debug, Default)]
+struct FeedbackState {
+    settings: FeedbackSettings,
+    detector: ApexDetector,
+    regulator: MeasuredRegulator,
+    /// Loop time of the last measured state taken.
+    last_sample: Option<f64>,
+    /// Whether the feedback is live (a mode is set and the measured states are fresh).
+    live: bool,
+    /// δ for the next template stride, from the last measured apex.
+    delta: Option<f64>,
+    /// A resync to make at the template's next flight tick, and its deadline.
+    resync: Option<(MeasuredApex, f64)>,
 }
 
 /// Builds the loop state at the apex `start` (t = 0) and the I/O side's ends.
@@ -202,7 +273,8 @@ pub fn rt_pair(
     let (event_tx, event_rx) = queue(caps.events.max(1));
     let (target_tx, target_rx) = latest_slot();
     let (reset_tx, reset_rx) = latest_slot();
-    let stats = Arc::new(RtStats::default());
+    let (measured_tx, measured_rx) = queue(caps.measured.max(1));
+    let stats = Arc::new(RtStats::new());
     let core = RtCore {
         sim,
         rate_hz,
@@ -220,6 +292,8 @@ pub fn rt_pair(
         events: event_tx,
         targets: target_rx,
         resets: reset_rx,
+        measured: measured_rx,
+        feedback: FeedbackState::default(),
         stats: stats.clone(),
     };
     let io = RtIo {
@@ -227,6 +301,7 @@ pub fn rt_pair(
         events: event_rx,
         targets: target_tx,
         resets: reset_tx,
+        measured: measured_tx,
         stats,
     };
     Ok((core, io))
@@ -287,6 +362,7 @@ impl RtCore {
             // if the parameters equal the scheduled (feed-forward) ones.
             let unregulated = self.controller.is_some() && target.controller.is_none();
             self.controller = target.controller;
+            self.feedback.settings = target.feedback;
             if target.params != self.scheduled || unregulated {
                 // Applied by the simulator at the next apex, so the leg force stays continuous.
                 match self.sim.schedule_params(target.params) {
@@ -299,6 +375,10 @@ impl RtCore {
             self.reset = r;
         }
         let t = self.tick_time(self.k);
+        self.take_measured(t);
+        if let Some(apex) = self.due_resync(t) {
+            self.resync(apex);
+        }
         self.advance(t);
         let mut sample = self.sim.sample();
         sample.x[0] += self.x_offset;
@@ -309,6 +389,7 @@ impl RtCore {
             k: self.k,
             sample,
             commanded_speed: self.commanded_speed,
+            params: *self.sim.params(),
             lateness_ns,
             compute_ns,
             caught_up,
@@ -403,12 +484,25 @@ impl RtCore {
         }
     }
 
-    /// At an apex: δ for the stride starting here from the controller (a few flops).
+    /// At a template apex: δ for the stride starting here from the controller (a few flops),
+    /// for the template's own apex state, or with live feedback from the robot's last measured
+    /// apex (the template's apex is not the robot's; without a new measured apex δ stays).
     fn regulate(&mut self, apex: &Event) -> Result<(), SimError> {
         let Some(ctl) = &self.controller else {
             return Ok(());
         };
-        let delta = ctl.amplitude(apex.x[1], apex.x[2] - self.sim.floor());
+        let delta = if self.feedback.live {
+            match self.feedback.delta.take() {
+                Some(d) => d,
+                None => return Ok(()),
+            }
+        } else {
+            ctl.amplitude(apex.x[1], apex.x[2] - self.sim.floor())
+        };
+        self.set_stride_amplitude(delta)
+    }
+
+    fn set_stride_amplitude(&mut self, delta: f64) -> Result<(), SimError> {
         match self.sim.params().with_amplitude(delta) {
             Ok(p) => {
                 self.sim.set_params_in_flight(p)?;
@@ -429,41 +523,43 @@ impl RtCore {
             self.buf_dropped = dropped;
         }
         for e in self.buf.iter() {
-            match e.kind {
-                EventKind::Touchdown | EventKind::Liftoff | EventKind::Apex => {}
-                _ => continue,
-            }
-            let mut e = *e;
-            e.x[0] += self.x_offset;
-            e.foot.x += self.x_offset;
-            e.stride += self.stride_offset;
-            if self
-                .events
-                .push(EventRecord {
-                    event: e,
+            if matches!(
+                e.kind,
+                EventKind::Touchdown | EventKind::Liftoff | EventKind::Apex
+            ) {
+                let record = EventRecord {
+                    event: self.shifted(*e),
                     fault: None,
-                })
-                .is_err()
-            {
-                RtStats::add(&self.stats.event_drops, 1);
+                    resync: None,
+                };
+                push_event(&mut self.events, &self.stats, record);
             }
         }
     }
 
     fn emit_fall(&mut self, mut at: Event, fault: Fault) {
         at.kind = EventKind::Fall;
-        at.x[0] += self.x_offset;
-        at.foot.x += self.x_offset;
-        at.stride += self.stride_offset;
-        if self
-            .events
-            .push(EventRecord {
-                event: at,
-                fault: Some(fault),
-            })
-            .is_err()
-        {
-            RtStats::add(&self.stats.event_drops, 1);
-        }
+        let record = EventRecord {
+            event: self.shifted(at),
+            fault: Some(fault),
+            resync: None,
+        };
+        push_event(&mut self.events, &self.stats, record);
+    }
+
+    /// An event of the simulator in the loop's coordinates (positions and strides continue
+    /// across restarts).
+    fn shifted(&self, mut e: Event) -> Event {
+        e.x[0] += self.x_offset;
+        e.foot.x += self.x_offset;
+        e.stride += self.stride_offset;
+        e
+    }
+}
+
+/// Hands an event over; a full queue drops it and counts the drop.
+fn push_event(events: &mut rtrb::Producer<EventRecord>, stats: &RtStats, record: EventRecord) {
+    if events.push(record).is_err() {
+        RtStats::add(&stats.event_drops, 1);
     }
 }

@@ -14,18 +14,25 @@
 //! (`set_params_in_flight`: in flight the leg force is zero). A fall or a model error emits a `Fall` event and restarts the model
 //! at the apex of the current limit cycle ([`ResetPoint`]); the loop keeps running.
 //!
+//! With `feedback` on, the robot's measured centre-of-mass states arrive through another SPSC
+//! queue; the loop finds the robot's apexes in them and regulates δ on those, or restarts the
+//! template from them ([`feedback`]).
+//!
 //! [`RtCore`] holds all of this without a thread or a clock, so a test can drive it with any
 //! sequence of wake-up times.
 
 pub mod clock;
 pub mod command;
 mod core;
+pub mod feedback;
 pub mod handoff;
 mod thread;
 
 pub use self::clock::{Clock, SimClock, SimClockFeed, SteadyClock};
 pub use self::command::{Rejection, ResetPoint, SpeedLimits, Target, check_amplitude, check_speed};
 pub use self::core::{
-    Capacities, EventRecord, Fault, MAX_CATCH_UP, RtCore, RtIo, RtStats, TickRecord, rt_pair,
+    Capacities, EventRecord, Fault, MAX_CATCH_UP, ResyncCorrection, RtCore, RtIo, RtStats,
+    TickRecord, rt_pair,
 };
+pub use self::feedback::{FeedbackMode, FeedbackSettings, MeasuredState};
 pub use self::thread::{RtOptions, RtThread, apply_rt_options};

@@ -53,6 +53,10 @@ pub fn tick_messages(
         s.amplitude,
         s.energy_regulation,
         r.commanded_speed,
+        r.params.mass,
+        r.params.stiffness,
+        r.params.vbla_mu,
+        r.params.gravity,
     ];
     if numbers.iter().any(|v| !v.is_finite()) {
         return None;
@@ -105,6 +109,9 @@ pub fn tick_messages(
         damping: s.damping,
         amplitude: s.amplitude,
         energy_regulation: s.energy_regulation,
+        damping_coefficient: r.params.mass * r.params.omega() * r.params.energy_regulation,
+        vbla_mu: r.params.vbla_mu,
+        gravity: r.params.gravity,
         commanded_speed: r.commanded_speed,
         last_apex_speed: finite_or_zero(s.last_apex_speed),
     };
@@ -130,6 +137,7 @@ pub fn tf_message(r: &TickRecord, header: &Header) -> TFMessage {
 pub fn event_message(e: &EventRecord, stamp: Time, frame: &str) -> Option<GaitEvent> {
     let ev = &e.event;
     let kind = match ev.kind {
+        _ if e.resync.is_some() => GaitEvent::RESYNC,
         EventKind::Touchdown => GaitEvent::TOUCHDOWN,
         EventKind::Liftoff => GaitEvent::LIFTOFF,
         EventKind::Apex => GaitEvent::APEX,
@@ -148,5 +156,11 @@ pub fn event_message(e: &EventRecord, stamp: Time, frame: &str) -> Option<GaitEv
         com_velocity: vector(f(ev.x[1]), f(ev.x[3])),
         foot_position: point(f(ev.foot.x), f(ev.foot.y)),
         touchdown_angle: f(ev.touchdown_angle),
+        position_correction: e.resync.map_or_else(Vector3::default, |c| {
+            vector(f(c.position.x), f(c.position.y))
+        }),
+        velocity_correction: e.resync.map_or_else(Vector3::default, |c| {
+            vector(f(c.velocity.x), f(c.velocity.y))
+        }),
     })
 }

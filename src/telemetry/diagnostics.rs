@@ -45,16 +45,40 @@ pub struct LoopDiagnostics {
     pub speed_regulation: bool,
     /// Strides whose δ the speed controller set, so far.
     pub regulated_strides: u64,
+    /// The `feedback` mode (`none`, `speed`, `resync`).
+    pub feedback: &'static str,
+    /// Whether the feedback is live (fresh measured states).
+    pub feedback_live: bool,
+    /// Times the feedback went stale, so far.
+    pub feedback_stale: u64,
+    /// Apexes found in the robot's measured states, so far.
+    pub measured_apexes: u64,
+    /// Speed at the robot's last measured apex (m/s; 0 before the first).
+    pub measured_apex_speed: f64,
+    /// Measured odometry refused so far, by reason (`measured::REJECTION_KEYS`).
+    pub measured_rejected: [u64; 5],
+    /// Measured states dropped at the loop's full queue, so far.
+    pub measured_dropped: u64,
+    /// Resyncs so far.
+    pub resyncs: u64,
+    /// Size of the last resync's position correction (m).
+    pub resync_correction: f64,
 }
 
 /// The `/diagnostics` message: one status `"<hardware_id>: loop"`, WARN if the achieved rate
 /// is more than 1 % off target or anything was dropped.
 pub fn diagnostics_message(stamp: Time, hardware_id: &str, d: &LoopDiagnostics) -> DiagnosticArray {
     let ok_rate = (d.rate_hz_achieved - d.rate_hz_target).abs() <= 0.01 * d.rate_hz_target;
+    let feedback_on = !d.feedback.is_empty() && d.feedback != "none";
     let (level, message) = if !ok_rate {
         (DiagnosticStatus::WARN, "tick rate off target")
     } else if d.dropped_samples + d.dropped_events > 0 {
         (DiagnosticStatus::WARN, "samples or events dropped")
+    } else if feedback_on && !d.feedback_live {
+        (
+            DiagnosticStatus::WARN,
+            "feedback stale: no good measured_odom, the template runs free",
+        )
     } else {
         (DiagnosticStatus::OK, "running")
     };
@@ -62,33 +86,64 @@ pub fn diagnostics_message(stamp: Time, hardware_id: &str, d: &LoopDiagnostics) 
         key: k.into(),
         value: v,
     };
+    let mut values = vec![
+        kv("rate_hz_target", format!("{}", d.rate_hz_target)),
+        kv("rate_hz_achieved", format!("{:.3}", d.rate_hz_achieved)),
+        kv("jitter_p50_us", format!("{:.1}", d.jitter_p50_us)),
+        kv("jitter_p99_us", format!("{:.1}", d.jitter_p99_us)),
+        kv("jitter_max_us", format!("{:.1}", d.jitter_max_us)),
+        kv("compute_p50_us", format!("{:.1}", d.compute_p50_us)),
+        kv("compute_p99_us", format!("{:.1}", d.compute_p99_us)),
+        kv("overruns", d.overruns.to_string()),
+        kv("dropped_samples", d.dropped_samples.to_string()),
+        kv("dropped_events", d.dropped_events.to_string()),
+        kv("rejected_commands", d.rejected_commands.to_string()),
+        kv("faults", d.faults.to_string()),
+        kv("commanded_speed", format!("{:.4}", d.commanded_speed)),
+        kv("actual_speed", format!("{:.4}", d.actual_speed)),
+        kv(
+            "speed_regulation",
+            if d.speed_regulation { "on" } else { "off" }.into(),
+        ),
+        kv("regulated_strides", d.regulated_strides.to_string()),
+        kv("publish_errors", d.publish_errors.to_string()),
+    ];
+    if !d.feedback.is_empty() {
+        values.extend([
+            kv("feedback", d.feedback.into()),
+            kv(
+                "feedback_live",
+                if d.feedback_live { "yes" } else { "no" }.into(),
+            ),
+            kv("feedback_stale", d.feedback_stale.to_string()),
+            kv("measured_apexes", d.measured_apexes.to_string()),
+            kv(
+                "measured_apex_speed",
+                format!("{:.4}", d.measured_apex_speed),
+            ),
+            kv(
+                "measured_rejected",
+                d.measured_rejected.iter().sum::<u64>().to_string(),
+            ),
+        ]);
+        for (key, n) in super::measured::REJECTION_KEYS
+            .iter()
+            .zip(d.measured_rejected)
+        {
+            values.push(kv(&format!("measured_rejected_{key}"), n.to_string()));
+        }
+        values.extend([
+            kv("measured_dropped", d.measured_dropped.to_string()),
+            kv("resyncs", d.resyncs.to_string()),
+            kv("resync_correction_m", format!("{:.4}", d.resync_correction)),
+        ]);
+    }
     let status = DiagnosticStatus {
         level,
         name: format!("{hardware_id}: loop"),
         message: message.into(),
         hardware_id: hardware_id.to_string(),
-        values: vec![
-            kv("rate_hz_target", format!("{}", d.rate_hz_target)),
-            kv("rate_hz_achieved", format!("{:.3}", d.rate_hz_achieved)),
-            kv("jitter_p50_us", format!("{:.1}", d.jitter_p50_us)),
-            kv("jitter_p99_us", format!("{:.1}", d.jitter_p99_us)),
-            kv("jitter_max_us", format!("{:.1}", d.jitter_max_us)),
-            kv("compute_p50_us", format!("{:.1}", d.compute_p50_us)),
-            kv("compute_p99_us", format!("{:.1}", d.compute_p99_us)),
-            kv("overruns", d.overruns.to_string()),
-            kv("dropped_samples", d.dropped_samples.to_string()),
-            kv("dropped_events", d.dropped_events.to_string()),
-            kv("rejected_commands", d.rejected_commands.to_string()),
-            kv("faults", d.faults.to_string()),
-            kv("commanded_speed", format!("{:.4}", d.commanded_speed)),
-            kv("actual_speed", format!("{:.4}", d.actual_speed)),
-            kv(
-                "speed_regulation",
-                if d.speed_regulation { "on" } else { "off" }.into(),
-            ),
-            kv("regulated_strides", d.regulated_strides.to_string()),
-            kv("publish_errors", d.publish_errors.to_string()),
-        ],
+        values,
     };
     DiagnosticArray {
         header: Header {

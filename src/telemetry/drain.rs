@@ -11,7 +11,7 @@ use super::diagnostics::{LoopDiagnostics, Timing, diagnostics_message};
 use super::sink::{TelemetrySink, TickMessages, Withheld};
 use super::{IoCounters, Stamp, Timebase};
 use crate::ros::msg::std_msgs::Header;
-use crate::rt::{EventRecord, RtStats, TickRecord};
+use crate::rt::{EventRecord, FeedbackMode, RtStats, TickRecord};
 
 /// What the drain needs to know that can change at run time.
 #[derive(Clone, Debug, PartialEq)]
@@ -22,6 +22,9 @@ pub struct DrainSettings {
     pub publish_tf: bool,
     /// Whether `cmd_vel` speed regulation is on (reported in `/diagnostics`).
     pub regulating: bool,
+    /// The `feedback` mode, reported in `/diagnostics` with the measured-state counters
+    /// (`None`: not reported, as offline where there is no robot).
+    pub feedback: Option<FeedbackMode>,
 }
 
 /// What a run reports at its end (the node prints it; the benchmark reads it).
@@ -249,6 +252,20 @@ impl Drain {
             publish_errors: self.counters.publish_errors.load(Ordering::Relaxed),
             ..LoopDiagnostics::default()
         };
+        if let Some(mode) = settings.feedback {
+            let st = &self.stats;
+            d.feedback = mode.name();
+            d.feedback_live = RtStats::get(&st.feedback_live) == 1;
+            d.feedback_stale = RtStats::get(&st.feedback_stale);
+            d.measured_apexes = RtStats::get(&st.measured_apexes);
+            d.measured_apex_speed = finite_or_zero(RtStats::get_f64(&st.measured_apex_speed));
+            d.measured_rejected =
+                std::array::from_fn(|i| self.counters.measured_rejected[i].load(Ordering::Relaxed));
+            d.measured_rejected[4] += RtStats::get(&st.measured_out_of_order);
+            d.measured_dropped = self.counters.measured_drops.load(Ordering::Relaxed);
+            d.resyncs = RtStats::get(&st.resyncs);
+            d.resync_correction = finite_or_zero(RtStats::get_f64(&st.resync_correction));
+        }
         match &mut self.window {
             Window::Live {
                 timing,

@@ -22,11 +22,13 @@
 pub mod convert;
 pub mod diagnostics;
 pub mod drain;
+pub mod measured;
 pub mod sink;
 pub mod stamp;
 pub mod topics;
 
 pub use self::drain::{Drain, DrainSettings, Summary};
+pub use self::measured::{MeasuredRejection, measured_state};
 pub use self::sink::{TelemetrySink, TickMessages};
 pub use self::stamp::{Stamp, StampOrigin, Timebase};
 
@@ -42,4 +44,8 @@ pub struct IoCounters {
     pub publish_errors: AtomicU64,
     /// Samples not published because a number was not finite.
     pub non_finite: AtomicU64,
+    /// Measured odometry refused, by reason (the order of [`measured::REJECTION_KEYS`]).
+    pub measured_rejected: [AtomicU64; 5],
+    /// Measured states dropped because the loop's queue was full.
+    pub measured_drops: AtomicU64,
 }

@@ -15,6 +15,7 @@ pub struct Stamp {
 }
 
 /// Where loop time 0 is in ROS time.
+#[derive(Clone)]
 pub enum StampOrigin {
     /// A fixed ROS time [ns]: the system time when the loop's steady clock started (the
     /// node), or 0 (an offline recording).
@@ -29,6 +30,15 @@ impl StampOrigin {
         match self {
             StampOrigin::Fixed(o) => Some(*o),
             StampOrigin::Sim(feed) => feed.origin_ns(),
+        }
+    }
+
+    /// The ROS time now [ns]: the system time, or with simulated time the latest `/clock`
+    /// (`None` before the first).
+    pub fn now_ns(&self) -> Option<i64> {
+        match self {
+            StampOrigin::Fixed(_) => Some(crate::rt::clock::system_time_ns()),
+            StampOrigin::Sim(feed) => feed.latest_ns(),
         }
     }
 

@@ -177,6 +177,14 @@ pub const CMD_AMPLITUDE: TopicSpec<Float64> = TopicSpec::new(
     Rate::External,
     "δ (m), from the next apex",
 );
+/// The robot's measured centre of mass (feedback).
+pub const MEASURED_ODOM: TopicSpec<Odometry> = TopicSpec::new(
+    "measured_odom",
+    Direction::Subscribe,
+    Qos::reliable(10),
+    Rate::External,
+    "the robot's centre of mass in `world_frame`, z above the floor (`feedback`)",
+);
 /// Simulated time.
 pub const CLOCK: TopicSpec<Clock> = TopicSpec::new(
     "/clock",
@@ -214,6 +222,7 @@ pub fn table() -> Vec<TopicRow> {
         TF.row(),
         CMD_VEL.row(),
         CMD_AMPLITUDE.row(),
+        MEASURED_ODOM.row(),
         CLOCK.row(),
     ]
 }

@@ -213,6 +213,9 @@ class GaitState(IdlStruct, typename=dds("quartic_gait", "GaitState")):
     damping: t.float64
     amplitude: t.float64
     energy_regulation: t.float64
+    damping_coefficient: t.float64
+    vbla_mu: t.float64
+    gravity: t.float64
     commanded_speed: t.float64
     last_apex_speed: t.float64
 
@@ -226,9 +229,11 @@ class GaitEvent(IdlStruct, typename=dds("quartic_gait", "GaitEvent")):
     com_velocity: Vector3
     foot_position: Point
     touchdown_angle: t.float64
+    position_correction: Vector3
+    velocity_correction: Vector3
 
 
-TOUCHDOWN, LIFTOFF, APEX, FALL = 0, 1, 2, 3
+TOUCHDOWN, LIFTOFF, APEX, FALL, RESYNC = 0, 1, 2, 3, 4
 
 # ---- rcl_interfaces parameter services (Fast DDS request layout: no header in the payload) ----
 @dataclass

@@ -36,8 +36,14 @@ pub struct GaitState {
     pub damping: f64,
     /// Amplitude δ \[m\].
     pub amplitude: f64,
-    /// Energy regulation ε [1/m²].
+    /// Energy regulation ε (1/m²).
     pub energy_regulation: f64,
+    /// Damping coefficient c = m·ω·ε (N·s/m³): `damping` = c·(s⁴/δ² − s²).
+    pub damping_coefficient: f64,
+    /// VBLA parameter μ, eq. (13).
+    pub vbla_mu: f64,
+    /// Gravity g (m/s²).
+    pub gravity: f64,
     /// Commanded forward speed [m/s].
     pub commanded_speed: f64,
     /// Forward speed at the last apex [m/s].
@@ -80,7 +86,8 @@ impl GaitState {
 pub struct GaitEvent {
     /// Exact event time; frame_id = world frame.
     pub header: Header,
-    /// [`Self::TOUCHDOWN`], [`Self::LIFTOFF`], [`Self::APEX`] or [`Self::FALL`].
+    /// [`Self::TOUCHDOWN`], [`Self::LIFTOFF`], [`Self::APEX`], [`Self::FALL`] or
+    /// [`Self::RESYNC`].
     pub kind: u8,
     /// Stride number of this event.
     pub stride_index: u64,
@@ -90,8 +97,12 @@ pub struct GaitEvent {
     pub com_velocity: Vector3,
     /// Foot point \[m\].
     pub foot_position: Point,
-    /// Leg angle to the horizontal at this stride's touchdown \[rad\].
+    /// Leg angle to the horizontal at this stride's touchdown (rad).
     pub touchdown_angle: f64,
+    /// RESYNC: measured minus template centre-of-mass position (m); zero otherwise.
+    pub position_correction: Vector3,
+    /// RESYNC: measured minus template centre-of-mass velocity (m/s); zero otherwise.
+    pub velocity_correction: Vector3,
 }
 ros_message!(
     GaitEvent,
@@ -109,4 +120,6 @@ impl GaitEvent {
     pub const APEX: u8 = 2;
     /// Kind: fall.
     pub const FALL: u8 = 3;
+    /// Kind: the template was re-initialised from the robot's measured apex.
+    pub const RESYNC: u8 = 4;
 }
