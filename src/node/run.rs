@@ -64,6 +64,8 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
         resets: io.resets,
         jobs: job_tx,
     }));
+    // The loop starts on the start-up target, with the configured feedback.
+    lock(&control).send_target();
 
     // Parameters: declared with the start-up values; the same validation for every set.
     let mut options = NodeOptions::new()
