@@ -3,7 +3,7 @@
 use ros2_client::ParameterValue;
 
 use crate::model::running::{PARAMETER_NAMES, RunningParams};
-use crate::rt::{FeedbackMode, FeedbackSettings, SpeedLimits};
+use crate::rt::{FeedbackMode, FeedbackSettings, ResetPoint, SpeedLimits};
 
 /// Parameters that only take effect at start-up; a run-time change to another value is refused.
 pub const READ_ONLY: [&str; 4] = [
@@ -229,14 +229,58 @@ impl NodeConfig {
                 "parameter `feedback_integral_gain` = {k} is invalid: must be in [0, 10] per stride"
             ));
         }
-        if self.world_frame.is_empty() || self.world_frame.contains(char::is_whitespace) {
-            return Err(format!(
-                "parameter `world_frame` = {:?} is invalid: must be a non-empty frame id without spaces",
-                self.world_frame
-            ));
-        }
+        check_frame_id(&self.world_frame).map_err(|why| {
+            let shown: String = self.world_frame.chars().take(40).collect();
+            let more = if self.world_frame.chars().count() > 40 {
+                "…"
+            } else {
+                ""
+            };
+            format!("parameter `world_frame` = {shown:?}{more} is invalid: {why}")
+        })?;
         Ok(())
     }
+
+    /// Like [`Self::with_at_run_time`], and the model must be one the loop can run: new model
+    /// parameters need a limit cycle (Newton shooting, well under a millisecond), so that a set
+    /// is refused with the reason rather than accepted and then not run.
+    pub fn with_runnable(&self, name: &str, value: &ParameterValue) -> Result<NodeConfig, String> {
+        let c = self.with_at_run_time(name, value)?;
+        if c.model != self.model {
+            ResetPoint::limit_cycle(c.model).map_err(|e| {
+                format!("parameter `{name}`: the model has no limit cycle with this value ({e})")
+            })?;
+        }
+        Ok(c)
+    }
+}
+
+/// Longest accepted frame id (it rides on every message, at the loop rate).
+pub const MAX_FRAME_ID: usize = 256;
+
+/// A tf2 frame id: 1 to [`MAX_FRAME_ID`] characters of letters, digits, `_`, `-`, `.` and `/`
+/// (namespace separators), not starting with `/` (tf2 refuses a leading slash) and without
+/// empty segments.
+pub fn check_frame_id(id: &str) -> Result<(), &'static str> {
+    if id.is_empty() {
+        return Err("a frame id must not be empty");
+    }
+    if id.len() > MAX_FRAME_ID {
+        return Err("a frame id has at most 256 characters");
+    }
+    if id.starts_with('/') {
+        return Err("a frame id must not start with '/' (tf2 frame ids are relative)");
+    }
+    if id.ends_with('/') || id.contains("//") {
+        return Err("a frame id has no empty segments ('//' or a trailing '/')");
+    }
+    if !id
+        .chars()
+        .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.' | '/'))
+    {
+        return Err("a frame id holds only letters, digits, '_', '-', '.' and '/'");
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -274,5 +318,49 @@ mod tests {
             c.with_at_run_time("amplitude", &ParameterValue::Double(0.13))
                 .is_ok()
         );
+    }
+
+    #[test]
+    fn a_model_without_a_limit_cycle_is_refused_with_the_reason() {
+        let c = NodeConfig::default();
+        // Valid on its own (finite, positive), but the model falls: no periodic orbit.
+        let e = c.with_runnable("energy_regulation", &ParameterValue::Double(1e300));
+        assert!(
+            e.as_ref().is_err_and(|e| e.contains("no limit cycle")),
+            "{e:?}"
+        );
+        assert!(
+            c.with_runnable("amplitude", &ParameterValue::Double(0.125))
+                .is_ok()
+        );
+        // Not a model parameter: no shooting needed.
+        assert!(
+            c.with_runnable("publish_tf", &ParameterValue::Boolean(true))
+                .is_ok()
+        );
+    }
+
+    #[test]
+    fn frame_ids_follow_tf2() {
+        for ok in ["odom", "map", "robot_1/odom", "base.link", "a-b"] {
+            assert_eq!(check_frame_id(ok), Ok(()), "{ok}");
+        }
+        let long = "f".repeat(257);
+        for bad in [
+            "",
+            "/odom",
+            "odom/",
+            "a//b",
+            "has space",
+            "tab\t",
+            long.as_str(),
+            "é",
+        ] {
+            assert!(check_frame_id(bad).is_err(), "{bad}");
+        }
+        assert!(check_frame_id(&"f".repeat(256)).is_ok());
+        let c = NodeConfig::default();
+        let e = c.with("world_frame", &ParameterValue::String("x".repeat(10_000)));
+        assert!(e.is_err_and(|e| e.contains("256") && e.len() < 200));
     }
 }

@@ -78,14 +78,11 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
     let c_set = control.clone();
     options = options
         .parameter_validator(Box::new(move |name, value| {
-            lock(&c_val)
-                .config
-                .with_at_run_time(name, value)
-                .map(|_| ())
+            lock(&c_val).config.with_runnable(name, value).map(|_| ())
         }))
         .parameter_set_action(Box::new(move |name, value| {
             let mut c = lock(&c_set);
-            let new = c.config.with_at_run_time(name, value)?;
+            let new = c.config.with_runnable(name, value)?;
             c.apply(new);
             Ok(())
         }));
