@@ -135,7 +135,7 @@ pub const GAIT_STATE: TopicSpec<GaitState> = TopicSpec::new(
     Direction::Publish,
     Qos::reliable(10),
     Rate::EveryTick,
-    "",
+    "the model's state, its impedance law and leg placement",
 );
 /// Touchdown, liftoff, apex and fall events.
 pub const GAIT_EVENTS: TopicSpec<GaitEvent> = TopicSpec::new(
