@@ -77,11 +77,15 @@ pub struct FeedbackSettings {
     pub integral_gain: f64,
 }
 
+/// Default k_I: on a MuJoCo monopod at ε = 30 (examples/anchor_mujoco), 0.05 settles command
+/// steps of ±0.8 m/s in 1–8 strides; 0.3 winds up on the δ limits during a step, 0.02 is slow.
+pub const DEFAULT_INTEGRAL_GAIN: f64 = 0.05;
+
 impl Default for FeedbackSettings {
     fn default() -> Self {
         Self {
             mode: FeedbackMode::None,
-            integral_gain: 0.3,
+            integral_gain: DEFAULT_INTEGRAL_GAIN,
         }
     }
 }
