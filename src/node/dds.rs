@@ -107,11 +107,13 @@ impl Publishers {
     }
 }
 
-/// Publishes what the drain hands it; a failed publish is counted, never fatal.
+/// Publishes what the drain hands it while the node is active (always, for a plain node; a
+/// managed node from `activate` to `deactivate`); a failed publish is counted, never fatal.
 pub(crate) struct DdsSink {
     pubs: Publishers,
     counters: Arc<IoCounters>,
     log: Logger,
+    active: Arc<AtomicBool>,
 }
 
 impl DdsSink {
@@ -120,12 +122,19 @@ impl DdsSink {
             self.counters.publish_errors.fetch_add(1, Ordering::Relaxed);
         }
     }
+
+    fn active(&self) -> bool {
+        self.active.load(Ordering::Acquire)
+    }
 }
 
 impl TelemetrySink for DdsSink {
     type Error = std::convert::Infallible;
 
     fn tick(&mut self, m: TickMessages) -> Result<(), Self::Error> {
+        if !self.active() {
+            return Ok(());
+        }
         if let Some(tf) = m.tf {
             self.count_error(self.pubs.tf.publish(tf));
         }
@@ -150,14 +159,18 @@ impl TelemetrySink for DdsSink {
                 ),
             );
         }
-        if let Some((_, m)) = message {
+        if let Some((_, m)) = message
+            && self.active()
+        {
             self.count_error(self.pubs.gait_events.publish(m));
         }
         Ok(())
     }
 
     fn diagnostics(&mut self, _: Stamp, m: DiagnosticArray) -> Result<(), Self::Error> {
-        self.count_error(self.pubs.diagnostics.publish(m));
+        if self.active() {
+            self.count_error(self.pubs.diagnostics.publish(m));
+        }
         Ok(())
     }
 
@@ -180,11 +193,13 @@ pub(crate) struct PublishLoop {
 }
 
 impl PublishLoop {
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         pubs: Publishers,
         drain: Drain,
         counters: Arc<IoCounters>,
         log: Logger,
+        active: Arc<AtomicBool>,
         control: Arc<Mutex<Control>>,
         wake: OwnedFd,
         stop: Arc<AtomicBool>,
@@ -194,6 +209,7 @@ impl PublishLoop {
                 pubs,
                 counters,
                 log,
+                active,
             },
             drain,
             control,
@@ -202,8 +218,9 @@ impl PublishLoop {
         }
     }
 
-    /// Runs until the stop flag is set; returns the run's summary.
-    pub fn run(mut self) -> Summary {
+    /// Runs until the stop flag is set; returns the run's summary and the publishers (a
+    /// managed node configured again publishes on the same ones).
+    pub fn run(mut self) -> (Summary, Publishers) {
         let mut buf = [0u8; 8];
         while !self.stop.load(Ordering::Relaxed) {
             {
@@ -230,7 +247,7 @@ impl PublishLoop {
             };
             let Ok(()) = self.drain.drain(&mut self.sink, &settings);
         }
-        self.drain.summary()
+        (self.drain.summary(), self.sink.pubs)
     }
 }
 

@@ -18,7 +18,10 @@
 
 mod control;
 mod dds;
+mod engine;
 mod env;
+pub mod lifecycle;
+mod lifecycle_server;
 mod log;
 mod measured;
 pub mod parameters;

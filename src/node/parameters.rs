@@ -6,15 +6,16 @@ use crate::model::running::{PARAMETER_NAMES, RunningParams};
 use crate::rt::{FeedbackMode, FeedbackSettings, ResetPoint, SpeedLimits};
 
 /// Parameters that only take effect at start-up; a run-time change to another value is refused.
-pub const READ_ONLY: [&str; 4] = [
+pub const READ_ONLY: [&str; 5] = [
     "rate_hz",
     "use_sim_time",
     "realtime_priority",
     "lock_memory",
+    "lifecycle",
 ];
 
 /// The node's own parameters (besides the model's [`PARAMETER_NAMES`]).
-pub const NODE_PARAMETERS: [&str; 10] = [
+pub const NODE_PARAMETERS: [&str; 11] = [
     "rate_hz",
     "world_frame",
     "use_sim_time",
@@ -25,6 +26,7 @@ pub const NODE_PARAMETERS: [&str; 10] = [
     "publish_tf",
     "feedback",
     "feedback_integral_gain",
+    "lifecycle",
 ];
 
 /// Every declared parameter name.
@@ -57,6 +59,8 @@ pub struct NodeConfig {
     /// What the loop does with the robot's `measured_odom` (`feedback`,
     /// `feedback_integral_gain`).
     pub feedback: FeedbackSettings,
+    /// A managed (lifecycle) node: nothing runs until `configure` and `activate`.
+    pub lifecycle: bool,
 }
 
 impl Default for NodeConfig {
@@ -74,6 +78,7 @@ impl Default for NodeConfig {
             lock_memory: false,
             publish_tf: false,
             feedback: FeedbackSettings::default(),
+            lifecycle: false,
         }
     }
 }
@@ -127,6 +132,7 @@ impl NodeConfig {
                 ParameterValue::String(self.feedback.mode.name().into()),
             ),
             ("feedback_integral_gain", d(self.feedback.integral_gain)),
+            ("lifecycle", ParameterValue::Boolean(self.lifecycle)),
         ]
     }
 
@@ -180,6 +186,7 @@ impl NodeConfig {
                 })?
             }
             "feedback_integral_gain" => c.feedback.integral_gain = as_f64(name, value)?,
+            "lifecycle" => c.lifecycle = as_bool(name, value)?,
             _ => return Err(format!("unknown parameter `{name}`")),
         }
         c.check()?;

@@ -1,29 +1,31 @@
-//! Start-up and the main thread: the DDS participant and node, the topics, the loop, the
-//! publishing and worker threads, then the command streams until SIGINT or SIGTERM.
+//! Start-up and the main thread: the DDS participant and node, the topics, the engine, then the
+//! command streams (and, for a managed node, the lifecycle services) until SIGINT or SIGTERM.
 
 use std::net::Ipv4Addr;
-use std::os::fd::OwnedFd;
 use std::pin::pin;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicI64, Ordering};
 use std::sync::{Arc, Mutex, mpsc};
 use std::time::Duration;
 
+use futures::future::Either;
 use futures::{FutureExt, StreamExt};
 use ros2_client::dds::rustdds::DomainParticipantBuilder;
 use ros2_client::ros2::LogLevel;
-use ros2_client::{Context, ContextOptions, NodeName, NodeOptions};
+use ros2_client::{Context, ContextOptions, NodeName, NodeOptions, ServiceMapping};
 
 use super::control::{Commands, Control, Job};
-use super::dds::{PublishLoop, Publishers, TopicFactory};
-use super::log::{Logger, Rejections, WarnLimiter};
-use super::measured::MeasuredInput;
+use super::dds::{Publishers, TopicFactory};
+use super::engine::{ConfigureError, Engine, Shared, TimeSource};
+use super::lifecycle::{Callback, Machine, Outcome};
+use super::lifecycle_server::{self as lcs, LifecycleServers};
+use super::log::{Logger, Rejections};
 use super::startup::{Startup, startup};
-use super::{DdsEnv, NodeError, dds_error, lock, worker};
-use crate::rt::{
-    Capacities, ResetPoint, RtOptions, RtThread, SimClock, SteadyClock, Target, rt_pair,
-};
+use super::{DdsEnv, NodeError, dds_error, lock};
+use crate::ros::msg::lifecycle_msgs::ChangeStateResponse;
+use crate::rt::handoff::latest_slot;
+use crate::rt::{ResetPoint, SimClock, Target};
 use crate::telemetry::topics;
-use crate::telemetry::{Drain, IoCounters, StampOrigin, Summary, Timebase};
+use crate::telemetry::{IoCounters, Summary};
 
 /// Runs the node with the process arguments (after the program name) until SIGINT/SIGTERM.
 pub fn run(argv: &[String]) -> Result<Summary, NodeError> {
@@ -48,24 +50,30 @@ fn context(env: DdsEnv) -> Result<Context, NodeError> {
 /// Runs the node with a parsed start-up and DDS environment.
 pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
     let config = startup.config.clone();
-    let start = ResetPoint::limit_cycle(config.model)
-        .map_err(|e| NodeError::NoLimitCycle(e.to_string()))?;
+    // A plain node must run at once: parameters without a limit cycle stop it here (exit 2).
+    // A managed node reports them when asked to configure.
+    let start = ResetPoint::limit_cycle(config.model);
+    if !config.lifecycle {
+        start
+            .as_ref()
+            .map_err(|e| NodeError::NoLimitCycle(e.to_string()))?;
+    }
     let ctx = context(env)?;
 
-    let (core, io) = rt_pair(start, start.speed, config.rate_hz, Capacities::default())
-        .map_err(|e| NodeError::Config(e.to_string()))?;
+    // The loop's command slots are connected at configure; until then they lead nowhere.
     let (job_tx, job_rx) = mpsc::channel::<Job>();
+    let (targets, _) = latest_slot();
+    let (resets, _) = latest_slot();
+    let commanded = start.as_ref().map_or(0.0, |s| s.speed);
     let control = Arc::new(Mutex::new(Control {
         config: config.clone(),
-        target: Target::fixed(config.model, start.speed),
+        target: Target::fixed(config.model, commanded),
         speed_request: None,
         generation: 0,
-        targets: io.targets,
-        resets: io.resets,
+        targets,
+        resets,
         jobs: job_tx,
     }));
-    // The loop starts on the start-up target, with the configured feedback.
-    lock(&control).send_target();
 
     // Parameters: declared with the start-up values; the same validation for every set.
     let mut options = NodeOptions::new()
@@ -103,6 +111,16 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
     let cmd_amplitude = factory.subscription(&topics::CMD_AMPLITUDE)?;
     let clock_sub = factory.subscription(&topics::CLOCK)?;
     let odom_sub = factory.subscription(&topics::MEASURED_ODOM)?;
+    let fqn = node.fully_qualified_name();
+    let servers = if config.lifecycle {
+        Some(LifecycleServers::create(
+            &mut node,
+            &fqn,
+            ServiceMapping::Enhanced,
+        )?)
+    } else {
+        None
+    };
 
     let stop = Arc::new(AtomicBool::new(false));
     for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
@@ -111,78 +129,53 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
     let spinner = node.spinner().map_err(dds_error("spinner"))?;
     let spin_task = smol::spawn(spinner.spin());
 
-    // The loop thread and its clock; it signals the publishing thread through an eventfd.
-    let wake_rx: OwnedFd = rustix::event::eventfd(
-        0,
-        rustix::event::EventfdFlags::CLOEXEC | rustix::event::EventfdFlags::NONBLOCK,
-    )
-    .map_err(std::io::Error::from)?;
-    let wake_tx = rustix::io::dup(&wake_rx).map_err(std::io::Error::from)?;
-    let rt_opts = RtOptions {
-        priority: config.realtime_priority,
-        lock_memory: config.lock_memory,
+    let sim_feed = config.use_sim_time.then(|| SimClock::new().1);
+    let time = match &sim_feed {
+        Some(feed) => TimeSource::Sim(feed.clone()),
+        None => TimeSource::Steady(Arc::new(AtomicI64::new(0))),
     };
-    let (sim_feed, origin, rt_thread, warnings) = if config.use_sim_time {
-        let (clock, feed) = SimClock::new();
-        let (t, w) = RtThread::spawn(core, clock, rt_opts, Some(wake_tx))?;
-        (Some(feed.clone()), StampOrigin::Sim(feed), t, w)
-    } else {
-        // Stamps: the system time when the loop's steady clock starts, plus k / rate_hz.
-        let clock = SteadyClock::start();
-        let origin = crate::rt::clock::system_time_ns();
-        let (t, w) = RtThread::spawn(core, clock, rt_opts, Some(wake_tx))?;
-        (None, StampOrigin::Fixed(origin), t, w)
-    };
-    for w in &warnings {
-        log.log(LogLevel::Warn, w);
-    }
-
     let counters = Arc::new(IoCounters::default());
-    let mut measured = MeasuredInput {
-        queue: io.measured,
-        origin: origin.clone(),
-        control: control.clone(),
-        counters: counters.clone(),
-        warnings: WarnLimiter::new(Logger::new(&node, min_level)),
-        last_t: None,
-    };
     let rejections = Arc::new(Rejections::new(
         counters.clone(),
         Logger::new(&node, min_level),
     ));
-    let drain = Drain::new(
-        io.samples,
-        io.events,
-        io.stats,
-        counters.clone(),
-        Timebase::Live(origin),
-        config.rate_hz,
-        node.fully_qualified_name(),
-    );
-    let publisher = PublishLoop::new(
+    let mut engine = Engine::new(
+        Shared {
+            control: control.clone(),
+            counters,
+            rejections: rejections.clone(),
+            time,
+            hardware_id: fqn,
+            min_level,
+        },
         pubs,
-        drain,
-        counters,
-        Logger::new(&node, min_level),
-        control.clone(),
-        wake_rx,
-        stop.clone(),
-    );
-    let pub_thread = std::thread::Builder::new()
-        .name("qg-pub".into())
-        .spawn(move || publisher.run())?;
-    let lc_thread = worker::spawn(
         job_rx,
-        control.clone(),
-        rejections.clone(),
-        Logger::new(&node, min_level),
-        stop.clone(),
-    )?;
+    );
+    let mut machine = Machine::default();
+    if servers.is_none() {
+        engine.configure(&node).map_err(|e| match e {
+            ConfigureError::Refused(e) => NodeError::NoLimitCycle(e),
+            ConfigureError::Fatal(e) => NodeError::Dds(e),
+        })?;
+        engine.activate(&log).map_err(NodeError::Dds)?;
+    }
 
+    let how = match &start {
+        Ok(s) => format!(
+            "limit cycle: apex speed {:.4} m/s, height {:.4} m",
+            s.speed, s.height
+        ),
+        Err(e) => format!("no limit cycle yet ({e})"),
+    };
     log.log(
         LogLevel::Info,
         &format!(
-            "running at {} Hz on domain {}{}; limit cycle: apex speed {:.4} m/s, height {:.4} m",
+            "{} at {} Hz on domain {}{}; {how}",
+            if servers.is_some() {
+                "managed node, unconfigured,"
+            } else {
+                "running"
+            },
             config.rate_hz,
             env.domain_id,
             if env.localhost_only {
@@ -190,8 +183,6 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
             } else {
                 ""
             },
-            start.speed,
-            start.height
         ),
     );
 
@@ -204,6 +195,22 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
         let mut amp = pin!(cmd_amplitude.async_stream());
         let mut clk = pin!(clock_sub.async_stream());
         let mut odom = pin!(odom_sub.async_stream());
+        let (mut change, mut get_state, mut states, mut transitions, mut graph) = match &servers {
+            Some(s) => (
+                Either::Left(s.change_state.receive_request_stream()),
+                Either::Left(s.get_state.receive_request_stream()),
+                Either::Left(s.get_available_states.receive_request_stream()),
+                Either::Left(s.get_available_transitions.receive_request_stream()),
+                Either::Left(s.get_transition_graph.receive_request_stream()),
+            ),
+            None => (
+                Either::Right(futures::stream::pending()),
+                Either::Right(futures::stream::pending()),
+                Either::Right(futures::stream::pending()),
+                Either::Right(futures::stream::pending()),
+                Either::Right(futures::stream::pending()),
+            ),
+        };
         let mut ticker = smol::Timer::interval(Duration::from_millis(100));
         loop {
             futures::select! {
@@ -214,10 +221,38 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
                     if let Ok((m, _)) = m { commands.amplitude(m.data); }
                 }
                 m = odom.select_next_some() => {
-                    if let Ok((m, _)) = m { measured.take(&m); }
+                    if let Ok((m, _)) = m { engine.measured(&m); }
                 }
                 m = clk.select_next_some() => {
                     if let (Ok((m, _)), Some(feed)) = (m, &sim_feed) { feed.set(m.clock.as_nanos()); }
+                }
+                r = change.select_next_some() => {
+                    if let (Ok((id, req)), Some(s)) = (r, &servers) {
+                        let success = change_state(&mut machine, &mut engine, s, &node, &log,
+                            req.transition.id, &req.transition.label);
+                        let _ = s.change_state.async_send_response(id, ChangeStateResponse { success }).await;
+                    }
+                }
+                r = get_state.select_next_some() => {
+                    if let (Ok((id, _)), Some(s)) = (r, &servers) {
+                        let _ = s.get_state.async_send_response(id, lcs::get_state(&machine)).await;
+                    }
+                }
+                r = states.select_next_some() => {
+                    if let (Ok((id, _)), Some(s)) = (r, &servers) {
+                        let _ = s.get_available_states.async_send_response(id, lcs::get_available_states()).await;
+                    }
+                }
+                r = transitions.select_next_some() => {
+                    if let (Ok((id, _)), Some(s)) = (r, &servers) {
+                        let _ = s.get_available_transitions
+                            .async_send_response(id, lcs::get_available_transitions(&machine)).await;
+                    }
+                }
+                r = graph.select_next_some() => {
+                    if let (Ok((id, _)), Some(s)) = (r, &servers) {
+                        let _ = s.get_transition_graph.async_send_response(id, lcs::get_transition_graph()).await;
+                    }
                 }
                 _ = ticker.next().fuse() => {
                     if stop.load(Ordering::Relaxed) { break; }
@@ -226,11 +261,79 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
         }
     });
 
-    stop.store(true, Ordering::Relaxed);
-    let _ = rt_thread.join();
-    let summary = pub_thread.join().unwrap_or_default();
-    let _ = lc_thread.join();
+    let _ = engine.cleanup();
     node.stop_spinner();
     drop(spin_task);
-    Ok(summary)
+    Ok(engine.summary)
+}
+
+/// One `~/change_state` request: the transition, its callback on the engine, the completion,
+/// both published on `~/transition_event`; returns whether it succeeded.
+fn change_state(
+    machine: &mut Machine,
+    engine: &mut Engine,
+    servers: &LifecycleServers,
+    node: &ros2_client::Node,
+    log: &Logger,
+    id: u8,
+    label: &str,
+) -> bool {
+    let Some((requested, callback)) = machine.begin(id, label) else {
+        log.log(
+            LogLevel::Warn,
+            &format!(
+                "lifecycle: transition {id} ({label:?}) is not available in state {}",
+                machine.state().label()
+            ),
+        );
+        return false;
+    };
+    servers.publish_transition(&requested);
+    let result = match callback {
+        Callback::Configure => engine.configure(node).map_err(|e| match e {
+            ConfigureError::Refused(e) => (Outcome::Failure, e),
+            ConfigureError::Fatal(e) => (Outcome::Error, e),
+        }),
+        Callback::Activate => engine.activate(log).map_err(|e| (Outcome::Error, e)),
+        Callback::Deactivate => engine.deactivate().map_err(|e| (Outcome::Error, e)),
+        Callback::Cleanup => engine.cleanup().map_err(|e| (Outcome::Error, e)),
+        Callback::Shutdown(_) => {
+            let _ = engine.cleanup();
+            Ok(())
+        }
+    };
+    let outcome = match &result {
+        Ok(()) => Outcome::Success,
+        Err((o, e)) => {
+            log.log(
+                LogLevel::Error,
+                &format!("lifecycle: {} failed: {e}", requested.label),
+            );
+            *o
+        }
+    };
+    let done = machine.finish(outcome);
+    servers.publish_transition(&done);
+    if done.goal == super::lifecycle::State::ErrorProcessing {
+        let handled = if engine.is_configured() {
+            engine.cleanup().is_ok()
+        } else {
+            true
+        };
+        let end = machine.finish(if handled {
+            Outcome::Success
+        } else {
+            Outcome::Failure
+        });
+        servers.publish_transition(&end);
+    }
+    log.log(
+        LogLevel::Info,
+        &format!(
+            "lifecycle: {} → {}",
+            requested.label,
+            machine.state().label()
+        ),
+    );
+    outcome == Outcome::Success
 }

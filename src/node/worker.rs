@@ -15,14 +15,14 @@ use super::log::{Logger, Rejections};
 use crate::analysis::regulation::SpeedController;
 use crate::rt::{ResetPoint, Target};
 
-/// Starts the worker; it stops within 100 ms of `stop`.
+/// Starts the worker; it stops within 100 ms of `stop` and hands its queue back.
 pub(crate) fn spawn(
     jobs: mpsc::Receiver<Job>,
     control: Arc<Mutex<Control>>,
     rejections: Arc<Rejections>,
     log: Logger,
     stop: Arc<AtomicBool>,
-) -> std::io::Result<JoinHandle<()>> {
+) -> std::io::Result<JoinHandle<mpsc::Receiver<Job>>> {
     std::thread::Builder::new()
         .name("qg-lc".into())
         .spawn(move || {
@@ -35,6 +35,7 @@ pub(crate) fn spawn(
                 }
                 run_job(job, &control, &rejections, &log);
             }
+            jobs
         })
 }
 

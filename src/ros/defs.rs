@@ -9,6 +9,184 @@ pub const QUARTIC_GAIT_GAIT_STATE: &str = include_str!("../../msg/GaitState.msg"
 /// `quartic_gait/msg/GaitEvent`.
 pub const QUARTIC_GAIT_GAIT_EVENT: &str = include_str!("../../msg/GaitEvent.msg");
 
+/// `lifecycle_msgs/msg/State`.
+pub const LIFECYCLE_MSGS_STATE: &str = "\
+# Primary state definitions as depicted in http://design.ros2.org/articles/node_lifecycle.html
+
+# These are the primary states. State changes can only be requested when the node is in one of
+# these states.
+
+# Indicates state has not yet been set.
+uint8 PRIMARY_STATE_UNKNOWN = 0
+
+# This is the life cycle state the node is in immediately after being instantiated.
+uint8 PRIMARY_STATE_UNCONFIGURED = 1
+
+# This state represents a node that is not currently performing any processing.
+uint8 PRIMARY_STATE_INACTIVE = 2
+
+# This is the main state of the node's life cycle. While in this state, the node performs any
+# processing, responds to service requests, reads and processes data, produces output, etc.
+uint8 PRIMARY_STATE_ACTIVE = 3
+
+# The finalized state is the state in which the node ends immediately before being destroyed.
+uint8 PRIMARY_STATE_FINALIZED = 4
+
+# Temporary intermediate states. When a transition is requested, the lifecycle node changes its
+# state into one of these states.
+
+# In this transition state the node's onConfigure callback will be called to allow the node to
+# load its configuration and conduct any required setup.
+uint8 TRANSITION_STATE_CONFIGURING = 10
+
+# In this transition state the node's callback onCleanup will be called. This method is expected
+# to clear all state and return the node to a functionally equivalent state as when first created.
+uint8 TRANSITION_STATE_CLEANINGUP = 11
+
+# In this transition state the callback onShutdown will be executed. This method is expected to
+# do any cleanup necessary before destruction.
+uint8 TRANSITION_STATE_SHUTTINGDOWN = 12
+
+# In this transition state the callback onActivate will be executed. This method is expected to
+# do any final preparations to start executing.
+uint8 TRANSITION_STATE_ACTIVATING = 13
+
+# In this transition state the callback onDeactivate will be executed. This method is expected
+# to do any cleanup to start executing, and should reverse the onActivate changes.
+uint8 TRANSITION_STATE_DEACTIVATING = 14
+
+# This transition state is where any error may be cleaned up.
+uint8 TRANSITION_STATE_ERRORPROCESSING = 15
+
+# The state id value from the above definitions.
+uint8 id
+
+# A text label of the state.
+string label
+";
+
+/// `lifecycle_msgs/msg/Transition`.
+pub const LIFECYCLE_MSGS_TRANSITION: &str = "\
+# Default values for transitions as described in
+# http://design.ros2.org/articles/node_lifecycle.html
+
+# Reserved [0-9], publicly available transitions.
+# When a node is in one of these primary states, these transitions can be invoked.
+
+# This transition will instantiate the node, but will not run any code beyond the constructor.
+uint8 TRANSITION_CREATE = 0
+
+# The node's onConfigure callback will be called to allow the node to load its configuration
+# and conduct any required setup.
+uint8 TRANSITION_CONFIGURE = 1
+
+# The node's callback onCleanup will be called in this transition to allow the node to load its
+# configuration and conduct any required setup.
+uint8 TRANSITION_CLEANUP = 2
+
+# The node's callback onActivate will be executed to do any final preparations to start
+# executing.
+uint8 TRANSITION_ACTIVATE = 3
+
+# The node's callback onDeactivate will be executed to do any cleanup to start executing, and
+# should reverse the onActivate changes.
+uint8 TRANSITION_DEACTIVATE = 4
+
+# This signals shutdown during an unconfigured state, the node's callback onShutdown will be
+# executed to do any cleanup necessary before destruction.
+uint8 TRANSITION_UNCONFIGURED_SHUTDOWN  = 5
+
+# This signals shutdown during an inactive state, the node's callback onShutdown will be
+# executed to do any cleanup necessary before destruction.
+uint8 TRANSITION_INACTIVE_SHUTDOWN = 6
+
+# This signals shutdown during an active state, the node's callback onShutdown will be executed
+# to do any cleanup necessary before destruction.
+uint8 TRANSITION_ACTIVE_SHUTDOWN = 7
+
+# This transition will simply cause the deallocation of the node.
+uint8 TRANSITION_DESTROY = 8
+
+# Reserved [10-69], private transitions
+# These transitions are not publicly available and cannot be invoked by a user.
+# The following transitions are implicitly invoked based on the callback feedback of the
+# intermediate transition states.
+uint8 TRANSITION_ON_CONFIGURE_SUCCESS = 10
+uint8 TRANSITION_ON_CONFIGURE_FAILURE = 11
+uint8 TRANSITION_ON_CONFIGURE_ERROR = 12
+
+uint8 TRANSITION_ON_CLEANUP_SUCCESS = 20
+uint8 TRANSITION_ON_CLEANUP_FAILURE = 21
+uint8 TRANSITION_ON_CLEANUP_ERROR = 22
+
+uint8 TRANSITION_ON_ACTIVATE_SUCCESS = 30
+uint8 TRANSITION_ON_ACTIVATE_FAILURE = 31
+uint8 TRANSITION_ON_ACTIVATE_ERROR = 32
+
+uint8 TRANSITION_ON_DEACTIVATE_SUCCESS = 40
+uint8 TRANSITION_ON_DEACTIVATE_FAILURE = 41
+uint8 TRANSITION_ON_DEACTIVATE_ERROR = 42
+
+uint8 TRANSITION_ON_SHUTDOWN_SUCCESS = 50
+uint8 TRANSITION_ON_SHUTDOWN_FAILURE = 51
+uint8 TRANSITION_ON_SHUTDOWN_ERROR = 52
+
+uint8 TRANSITION_ON_ERROR_SUCCESS = 60
+uint8 TRANSITION_ON_ERROR_FAILURE = 61
+uint8 TRANSITION_ON_ERROR_ERROR = 62
+
+# Reserved [90-99]. Transition callback success values.
+# These return values ought to be set as a return value for each callback.
+# Depending on which return value, the transition will be executed correctly or fallback/error
+# callbacks will be triggered.
+
+# The transition callback successfully performed its required functionality.
+uint8 TRANSITION_CALLBACK_SUCCESS = 97
+
+# The transition callback failed to perform its required functionality.
+uint8 TRANSITION_CALLBACK_FAILURE = 98
+
+# The transition callback encountered an error that requires special cleanup, if possible.
+uint8 TRANSITION_CALLBACK_ERROR = 99
+
+##
+## Fields
+##
+
+# The transition id from above definitions.
+uint8 id
+
+# A text label of the transition.
+string label
+";
+
+/// `lifecycle_msgs/msg/TransitionDescription`.
+pub const LIFECYCLE_MSGS_TRANSITION_DESCRIPTION: &str = "\
+# The transition id and label of this description.
+Transition transition
+
+# The current state from which this transition transitions.
+State start_state
+
+# The desired target state of this transition.
+State goal_state
+";
+
+/// `lifecycle_msgs/msg/TransitionEvent`.
+pub const LIFECYCLE_MSGS_TRANSITION_EVENT: &str = "\
+# The time point at which this event occurred.
+uint64 timestamp
+
+# The id and label of this transition event.
+Transition transition
+
+# The starting state from which this event transitioned.
+State start_state
+
+# The end state of this transition event.
+State goal_state
+";
+
 /// `builtin_interfaces/msg/Time`.
 pub const BUILTIN_INTERFACES_TIME: &str = "\
 # Time indicates a specific point in time, relative to a clock's 0 point.
@@ -246,6 +424,16 @@ pub const ALL: &[(&str, &str)] = &[
     (
         "geometry_msgs/msg/WrenchStamped",
         GEOMETRY_MSGS_WRENCH_STAMPED,
+    ),
+    ("lifecycle_msgs/msg/State", LIFECYCLE_MSGS_STATE),
+    ("lifecycle_msgs/msg/Transition", LIFECYCLE_MSGS_TRANSITION),
+    (
+        "lifecycle_msgs/msg/TransitionDescription",
+        LIFECYCLE_MSGS_TRANSITION_DESCRIPTION,
+    ),
+    (
+        "lifecycle_msgs/msg/TransitionEvent",
+        LIFECYCLE_MSGS_TRANSITION_EVENT,
     ),
     ("nav_msgs/msg/Odometry", NAV_MSGS_ODOMETRY),
     ("quartic_gait/msg/GaitEvent", QUARTIC_GAIT_GAIT_EVENT),

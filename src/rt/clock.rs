@@ -36,8 +36,14 @@ fn monotonic_ns() -> i64 {
 impl SteadyClock {
     /// A clock whose origin is now.
     pub fn start() -> Self {
+        Self::resumed_at(0)
+    }
+
+    /// A clock that reads `now_ns` now: a loop parked at loop time `now_ns` resumes where it
+    /// stopped instead of catching up the time it was parked.
+    pub fn resumed_at(now_ns: i64) -> Self {
         Self {
-            origin: monotonic_ns(),
+            origin: monotonic_ns() - now_ns,
         }
     }
 }
@@ -107,6 +113,21 @@ impl SimClockFeed {
     pub fn origin_ns(&self) -> Option<i64> {
         let v = self.0.origin.load(Ordering::Acquire);
         (v != UNSET).then_some(v)
+    }
+
+    /// Moves the origin so that the latest simulated time is loop time `loop_ns` (a parked loop
+    /// resumes where it stopped); before the first `/clock` the first value stays the origin.
+    pub fn rebase(&self, loop_ns: i64) {
+        if let Some(latest) = self.latest_ns() {
+            self.0.origin.store(latest - loop_ns, Ordering::Release);
+        }
+    }
+
+    /// A clock on this feed (for a loop thread started again).
+    pub fn clock(&self) -> SimClock {
+        SimClock {
+            shared: self.0.clone(),
+        }
     }
 }
 
@@ -185,5 +206,16 @@ mod tests {
         assert_eq!(c.wait_until(1_000_000), Some(1_000_000));
         assert_eq!(feed.origin_ns(), Some(5_000_000_000));
         assert_eq!(feed.latest_ns(), Some(5_001_000_000));
+        // Parked at loop time 1 ms while /clock went on to 9 s: it resumes at 1 ms.
+        feed.set(9_000_000_000);
+        feed.rebase(1_000_000);
+        assert_eq!(feed.clock().now_ns(), Some(1_000_000));
+    }
+
+    #[test]
+    fn a_resumed_steady_clock_starts_where_it_was_parked() {
+        let mut c = SteadyClock::resumed_at(7_000_000_000);
+        let now = c.now_ns().unwrap_or(0);
+        assert!((7_000_000_000..7_100_000_000).contains(&now), "{now}");
     }
 }

@@ -2,6 +2,9 @@
 //! origin + round(t·10⁹) ns. A sample is the exact model state at its stamp, whatever the
 //! wake-up delay, and an event carries its located time.
 
+use std::sync::Arc;
+use std::sync::atomic::{AtomicI64, Ordering};
+
 use crate::ros::msg::builtin_interfaces::Time;
 use crate::rt::SimClockFeed;
 
@@ -20,6 +23,9 @@ pub enum StampOrigin {
     /// A fixed ROS time [ns]: the system time when the loop's steady clock started (the
     /// node), or 0 (an offline recording).
     Fixed(i64),
+    /// A ROS time [ns] that moves when a parked loop resumes (a lifecycle node's activate):
+    /// the system time at the loop's origin as the resumed steady clock counts it.
+    Shared(Arc<AtomicI64>),
     /// Simulated time: the first `/clock` value (unknown until it arrives).
     Sim(SimClockFeed),
 }
@@ -29,6 +35,7 @@ impl StampOrigin {
     pub fn origin_ns(&self) -> Option<i64> {
         match self {
             StampOrigin::Fixed(o) => Some(*o),
+            StampOrigin::Shared(o) => Some(o.load(Ordering::Acquire)),
             StampOrigin::Sim(feed) => feed.origin_ns(),
         }
     }
@@ -37,7 +44,9 @@ impl StampOrigin {
     /// (`None` before the first).
     pub fn now_ns(&self) -> Option<i64> {
         match self {
-            StampOrigin::Fixed(_) => Some(crate::rt::clock::system_time_ns()),
+            StampOrigin::Fixed(_) | StampOrigin::Shared(_) => {
+                Some(crate::rt::clock::system_time_ns())
+            }
             StampOrigin::Sim(feed) => feed.latest_ns(),
         }
     }
@@ -86,7 +95,9 @@ impl Timebase {
     /// simulated time the latest `/clock` (0 before the first, as rclcpp's sim time).
     pub fn now(&self) -> Option<Time> {
         let ns = match self {
-            Timebase::Live(StampOrigin::Fixed(_)) => crate::rt::clock::system_time_ns(),
+            Timebase::Live(StampOrigin::Fixed(_) | StampOrigin::Shared(_)) => {
+                crate::rt::clock::system_time_ns()
+            }
             Timebase::Live(StampOrigin::Sim(feed)) => feed.latest_ns().unwrap_or(0),
             Timebase::Offline => return None,
         };
