@@ -1,0 +1,351 @@
+#!/usr/bin/env python3
+"""One command: the quartic_gait_node and the MuJoCo monopod anchored to it, through ROS 2.
+
+Starts the project's node (the release binary) with simulated time, runs ``anchor_node.py``
+against it for a scenario, and writes the report (JSON) and optionally a figure and an MCAP bag
+of every topic::
+
+    run_anchor.py --sim-seconds S [--control impedance|force] [--feedback none|speed|resync]
+                  [--cmd-vel T:V ...] [--push T:IMPULSE ...] [--step X:H ...]
+                  [--inject-bad-odom T:DURATION[:KIND] ...] [--realtime-factor R]
+                  --report OUT.json [--bag DIR] [--figure OUT.png]
+                  [--node-bin PATH] [--node-param NAME:=VALUE ...] [--domain-id N]
+
+Everything runs in a private network namespace with only loopback (the script re-executes
+itself under ``tests/netns_run.sh``; without namespaces, that script falls back to
+``ROS_LOCALHOST_ONLY=1``), on ROS domain ``--domain-id`` (default 79): no DDS packet leaves the
+machine, and two runs on one machine do not see each other.
+
+The ROS 2 Python environment: run it with the venv's Python that has rclpy, mujoco and numpy
+(``.venv-ros``); our message types come from the colcon build ``--ros-build`` (default
+``$QG_ROS_BUILD``, else ``.venv-ros-build`` at the repository root), whose paths are put on
+``PYTHONPATH`` and ``LD_LIBRARY_PATH`` for the re-executed process.
+
+Node parameters (defaults, overridable with ``--node-param``): ``use_sim_time:=true``,
+``energy_regulation:=30.0`` (NOTES.md: the robot's losses need that authority),
+``amplitude:=0.12149`` (δ_ff of 5.46 m/s at ε = 30: the template starts on the marathon gait
+and the robot is released at its apex), ``feedback:=<--feedback>``,
+``feedback_integral_gain:=0.05``, ``world_frame:=odom``.
+
+Exit status: 0 when the run completed (a fall is a result, in the report), 2 when it could not
+run (node missing or silent, discovery failed), 130 when interrupted.
+"""
+from __future__ import annotations
+
+import argparse
+import ctypes
+import json
+import math
+import os
+import re
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, HERE)
+
+MARKER = "QG_ANCHOR_INNER"
+DEFAULT_NODE_PARAMS = {
+    "use_sim_time": "true",
+    "energy_regulation": "30.0",
+    "amplitude": "0.12149",
+    "feedback_integral_gain": "0.05",
+    "world_frame": "odom",
+}
+
+
+def parse_args(argv):
+    from anchor_node import add_scenario_args
+
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_scenario_args(ap)
+    ap.add_argument("--feedback", choices=("none", "speed", "resync"), default=None,
+                    help="the node's feedback mode (default: speed; resync in force mode)")
+    ap.add_argument("--report", required=True, metavar="OUT.json")
+    ap.add_argument("--bag", metavar="DIR", help="record every topic into an MCAP rosbag2")
+    ap.add_argument("--figure", metavar="OUT.png")
+    ap.add_argument("--trace", metavar="OUT.npz", help="save the 1 kHz robot/template traces")
+    ap.add_argument("--node-bin", default=os.path.join(ROOT, "target/release/quartic_gait_node"))
+    ap.add_argument("--node-param", nargs="*", default=[], metavar="NAME:=VALUE")
+    ap.add_argument("--domain-id", type=int, default=79)
+    ap.add_argument("--ros-build", default=os.environ.get(
+        "QG_ROS_BUILD", os.path.join(ROOT, ".venv-ros-build")),
+        help="colcon build of our messages (install/quartic_gait)")
+    ap.add_argument("--no-netns", action="store_true",
+                    help="do not enter a private network namespace (DDS on this host's "
+                         "loopback only, ROS_LOCALHOST_ONLY=1)")
+    ap.add_argument("--quiet", action="store_true")
+    return ap.parse_args(argv)
+
+
+def reexec(a, argv):
+    """Re-executes this script with our message types on the paths, in a private netns."""
+    env = dict(os.environ)
+    env[MARKER] = "1"
+    inst = os.path.join(os.path.abspath(a.ros_build), "install", "quartic_gait")
+    site = os.path.join(inst, "lib", "python3.11", "site-packages")
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (site, env.get("PYTHONPATH")) if p)
+    env["LD_LIBRARY_PATH"] = os.pathsep.join(
+        p for p in (os.path.join(inst, "lib"), env.get("LD_LIBRARY_PATH")) if p)
+    env["ROS_DOMAIN_ID"] = str(a.domain_id)
+    env.pop("RMW_IMPLEMENTATION", None)  # rclpy's default (Fast DDS): the one the wheels ship
+    cmd = [sys.executable, os.path.abspath(__file__), *argv]
+    if a.no_netns:
+        env["ROS_LOCALHOST_ONLY"] = "1"
+    else:
+        cmd = [os.path.join(ROOT, "tests", "netns_run.sh"), *cmd]
+    os.execve(cmd[0], cmd, env)
+
+
+def _die_with_parent():
+    """Child processes get SIGKILL if this process dies without cleaning up (Linux)."""
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+
+
+def stop_process(p: subprocess.Popen, grace: float = 5.0) -> int | None:
+    """SIGINT, then SIGKILL after ``grace`` seconds; returns the exit status."""
+    if p.poll() is None:
+        p.send_signal(signal.SIGINT)
+        try:
+            p.wait(grace)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.wait(5)
+    return p.returncode
+
+
+def node_command(a, feedback: str) -> list[str]:
+    params = dict(DEFAULT_NODE_PARAMS, feedback=feedback)
+    for item in a.node_param:
+        k, _, v = item.partition(":=")
+        if not v:
+            raise SystemExit(f"--node-param {item!r}: expected NAME:=VALUE")
+        params[k] = v
+    cmd = [a.node_bin, "--ros-args"]
+    for k, v in params.items():
+        cmd += ["-p", f"{k}:={v}"]
+    return cmd
+
+
+def build_report(a, feedback: str, node_cmd, raw: dict, node_info: dict) -> dict:
+    """The report: fixed keys first (other tools read them), then the rest."""
+    import anchor_report as rep
+
+    ttrace = rep.as_table(raw["template_trace"], rep.TEMPLATE_COLS)
+    rtrace = rep.as_table(raw["robot_trace"], rep.ROBOT_COLS)
+    g = raw["initial"]["parameters"]["gravity"]
+    stances = rep.template_stances(raw["events"], ttrace, gravity=g)
+    strides = raw["strides"]
+    rep.attach_template(strides, stances)
+    rep.attach_com_height_rms(strides, rtrace, ttrace)
+    cmds = [tuple(c) for c in raw["commands"]]
+    summary = dict(
+        strides=len(strides),
+        max_pitch_deg=max((s["pitch_max_deg"] for s in strides), default=None),
+        segments=rep.segment_metrics(strides, cmds),
+        template=rep.template_comparison(strides),
+    )
+    if raw["pushes"]:
+        summary["recovery_push"] = rep.recovery(strides, t_event=raw["pushes"][0][0])
+    for x, h in raw["steps"]:
+        summary.setdefault("recovery_steps", []).append(
+            dict(x=x, height=h, **(rep.recovery(strides, x_event=x) or {})))
+    kinds = {}
+    for e in raw["events"]:
+        name = rep.KIND_NAMES.get(e[1], str(e[1]))
+        kinds[name] = kinds.get(name, 0) + 1
+    last_diag = raw["diagnostics"][-1] if raw["diagnostics"] else {}
+    return dict(
+        fell=raw["fell"], fall_time=raw["fall_time"], fall_reason=raw["fall_reason"],
+        realtime_factor=raw["realtime_factor"],
+        strides=strides,
+        error=raw["error"],
+        sim_seconds=raw["sim_seconds"], wall_seconds=raw["wall_seconds"],
+        realtime_factor_target=raw["realtime_factor_target"],
+        behind_max_s=raw["behind_max_s"], lockstep=raw["lockstep"],
+        parameters=dict(control=a.control, feedback=feedback, node_command=node_cmd,
+                        template=raw["initial"], max_lag_s=a.max_lag,
+                        scenario=dict(sim_seconds=a.sim_seconds, cmd_vel=raw["commands"],
+                                      pushes=raw["pushes"], steps=raw["steps"],
+                                      bad_odom=raw["bad_odom"]["windows"])),
+        summary=summary,
+        template_events=kinds,
+        node_diagnostics=last_diag,
+        node=node_info,
+        outputs=dict(received=raw["received"], non_finite=raw["non_finite"],
+                     rosout_warnings=raw["rosout_warnings"]),
+        bad_odom=raw["bad_odom"],
+        diagnostics_history=[{k: d.get(k) for k in (
+            "_sim", "feedback_live", "measured_apexes", "measured_rejected",
+            "measured_rejected_non_finite", "measured_rejected_wrong_frame",
+            "measured_rejected_stale", "measured_rejected_out_of_range", "resyncs",
+            "faults", "overruns")} for d in raw["diagnostics"]],
+        force_ref_mismatch_s=raw["force_ref_mismatch_s"],
+    ), rtrace, ttrace
+
+
+def print_summary(rep_: dict):
+    s = rep_["summary"]
+    p = rep_["parameters"]
+    print(f"run_anchor: {p['control']}/{p['feedback']}: fell={rep_['fell']} "
+          f"({rep_['fall_reason']}) strides={s['strides']} sim={rep_['sim_seconds']:.1f} s "
+          f"wall={rep_['wall_seconds']:.1f} s realtime factor {rep_['realtime_factor']:.2f} "
+          f"max |pitch| {s['max_pitch_deg'] or 0:.1f} deg")
+    for sg in s["segments"]:
+        print(f"  t>={sg['t_start']:.0f}s v_c={sg['commanded']:.3f}: {sg['strides']} strides, "
+              f"within 2 % after {sg['settle_strides']}, RMS(last 10) "
+              f"{100 * sg['rms_last10']:.2f} %, mean {sg['mean_speed_last10']:.3f} m/s")
+    tc = s["template"]
+    parts = []
+    for k in ("contact_time", "period", "peak_leg_force"):
+        v = tc[k]
+        if v["max_rel"] is not None:
+            parts.append(f"{k} max {100 * v['max_rel']:.1f} % ({100 * v['within_10pct']:.0f} % "
+                         f"within 10 %, {v['missing']} unpaired)")
+    z = tc["com_height_rms"]
+    if z["max"] is not None:
+        parts.append(f"CoM height RMS max {100 * z['max']:.2f} cm mean {100 * z['mean']:.2f} cm")
+    print("  vs template: " + "; ".join(parts))
+    for k in ("recovery_push",):
+        if k in s:
+            print(f"  {k}: {s[k]}")
+    for r in s.get("recovery_steps", []):
+        print(f"  recovery_step: {r}")
+    o = rep_["outputs"]
+    print(f"  node outputs non-finite: {o['non_finite']}; bad odom sent {rep_['bad_odom']['sent']};"
+          f" node diagnostics rejected: "
+          + ", ".join(f"{k}={v}" for k, v in rep_["node_diagnostics"].items()
+                      if k.startswith("measured_rejected")))
+
+
+def inner(a) -> int:
+    import anchor_node
+    import numpy as np
+
+    feedback = a.feedback or ("resync" if a.control == "force" else "speed")
+    if not (os.path.isfile(a.node_bin) and os.access(a.node_bin, os.X_OK)):
+        print(f"run_anchor: node binary {a.node_bin} not found (cargo build --release, or "
+              "--node-bin PATH)", file=sys.stderr)
+        return 2
+    cfg = anchor_node.config_from_args(a)
+    out_dir = os.path.dirname(os.path.abspath(a.report))
+    os.makedirs(out_dir, exist_ok=True)
+    node_log = os.path.splitext(os.path.abspath(a.report))[0] + ".node.log"
+    node_cmd = node_command(a, feedback)
+    env = dict(os.environ, ROS_DOMAIN_ID=str(a.domain_id))
+    log = (lambda *_: None) if a.quiet else (lambda m: print(m, flush=True))
+
+    procs = []
+    rc = 0
+    raw = None
+    node_info = {}
+    t_start = time.monotonic()
+    # SIGTERM (e.g. a test harness's timeout) ends the run like SIGINT: children are stopped.
+    signal.signal(signal.SIGTERM, _raise_interrupt)
+    try:
+        with open(node_log, "w") as nlog:
+            node = subprocess.Popen(node_cmd, stdout=nlog, stderr=subprocess.STDOUT, env=env,
+                                    preexec_fn=_die_with_parent)
+            procs.append(node)
+            rec = None
+            if a.bag:
+                if os.path.exists(a.bag):
+                    raise SystemExit(f"run_anchor: --bag {a.bag} exists")
+                ready = tempfile.mktemp(prefix="qg_bag_ready_")
+                rec = subprocess.Popen([sys.executable, os.path.join(HERE, "bag_recorder.py"),
+                                        a.bag, "--ready-file", ready], env=env,
+                                       preexec_fn=_die_with_parent)
+                procs.append(rec)
+                end = time.monotonic() + 30
+                while not os.path.exists(ready) and time.monotonic() < end and rec.poll() is None:
+                    time.sleep(0.05)
+                if os.path.exists(ready):
+                    os.unlink(ready)
+                # Give the recorder a discovery round on the node's topics before time starts.
+                time.sleep(1.0)
+            try:
+                raw = anchor_node.run(cfg, log=log)
+            except anchor_node.NodeSilent as e:
+                print(f"run_anchor: {e}", file=sys.stderr)
+                rc = 2
+            node_info["alive_at_end"] = node.poll() is None
+            if rec is not None:
+                stop_process(rec, grace=30.0)
+            node_info["exit_status"] = stop_process(node)
+    except KeyboardInterrupt:
+        rc = 130
+    finally:
+        for p in procs:
+            stop_process(p)
+    try:
+        with open(node_log) as f:
+            text = f.read()
+        m = re.search(r"QG_SUMMARY (\{.*\})", text)
+        if m:
+            node_info["summary"] = json.loads(m.group(1))
+        node_info["log_tail"] = text.splitlines()[-15:]
+    except OSError:
+        pass
+    node_info["log"] = node_log
+    if raw is None:
+        return rc or 2
+    if raw["error"] is not None and rc == 0:
+        rc = 2
+    report, rtrace, ttrace = build_report(a, feedback, node_cmd, raw, node_info)
+    report["wall_seconds_total"] = time.monotonic() - t_start
+    with open(a.report, "w") as f:
+        json.dump(_finite(report), f, indent=1, allow_nan=False, default=_json_default)
+    if a.trace:
+        np.savez_compressed(a.trace, robot=raw["robot_trace"], template=raw["template_trace"],
+                            events=np.asarray(raw["events"], dtype=float))
+    if a.figure:
+        import anchor_report
+        anchor_report.figure(a.figure, report, rtrace, ttrace)
+    if not a.quiet:
+        print_summary(report)
+        print(f"run_anchor: report {a.report}" + (f", figure {a.figure}" if a.figure else "")
+              + (f", bag {a.bag}" if a.bag else ""))
+    return rc
+
+
+def _raise_interrupt(_sig, _frame):
+    raise KeyboardInterrupt
+
+
+def _json_default(o):
+    import numpy as np
+
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    raise TypeError(type(o))
+
+
+def _finite(o):
+    """Replaces non-finite floats by None (JSON has no NaN)."""
+    if isinstance(o, float) and not math.isfinite(o):
+        return None
+    if isinstance(o, dict):
+        return {k: _finite(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [_finite(v) for v in o]
+    return o
+
+
+def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    a = parse_args(argv)
+    if os.environ.get(MARKER) != "1":
+        reexec(a, argv)  # does not return
+    return inner(a)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
