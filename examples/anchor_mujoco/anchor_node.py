@@ -139,9 +139,12 @@ class RosIO:
         self.node = rclpy.create_node(node_name, context=self.context,
                                       start_parameter_services=False)
         n = self.node
-        self.clock_pub = n.create_publisher(Clock, "/clock", qos(10))
-        self.odom_pub = n.create_publisher(Odometry, "measured_odom", qos(10))
-        self.cmd_pub = n.create_publisher(Twist, "cmd_vel", qos(10))
+        # Writer history 1000: a reliable reader that falls behind for a moment (a bag recorder
+        # on a loaded machine) gets the samples resent instead of losing them (keep last 10
+        # lost a fifth of them in a recorder at 2× real time).
+        self.clock_pub = n.create_publisher(Clock, "/clock", qos(1000))
+        self.odom_pub = n.create_publisher(Odometry, "measured_odom", qos(1000))
+        self.cmd_pub = n.create_publisher(Twist, "cmd_vel", qos(100, transient=True))
         # Deep reader queues: a short stall of this process loses nothing. gait_state (1 kHz)
         # is taken serialized and read by cdr.parse_gait_state (see cdr.py: why).
         self.state_sub = n.create_subscription(GaitState, "gait_state", lambda _m: None,
@@ -204,6 +207,20 @@ class RosIO:
             time.sleep(0.02)
         raise NodeSilent(f"the template node was not discovered within {timeout} s "
                          "(is it running with use_sim_time:=true on this ROS domain?)")
+
+    def wait_for_reader(self, node_name: str, topics, timeout: float):
+        """Until ``node_name`` (e.g. the bag recorder) has a subscription on each of
+        ``topics`` (bounded), so that it records from sim time 0."""
+        end = time.monotonic() + timeout
+        missing = list(topics)
+        while time.monotonic() < end:
+            missing = [t for t in topics if not any(
+                i.node_name == node_name for i in self.node.get_subscriptions_info_by_topic(t))]
+            if not missing:
+                time.sleep(0.5)   # discovery seen here; give the endpoints time to match
+                return
+            time.sleep(0.05)
+        raise NodeSilent(f"{node_name} did not subscribe to {missing} within {timeout} s")
 
     def close(self):
         try:

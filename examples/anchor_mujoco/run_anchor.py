@@ -58,6 +58,11 @@ DEFAULT_NODE_PARAMS = {
 }
 
 
+# Topics the recorder must be on before the run starts (the node's and the anchor's).
+BAG_TOPICS = ("/clock", "/measured_odom", "/cmd_vel", "/gait_state", "/gait_events",
+              "/leg_force", "/com_odom", "/diagnostics")
+
+
 def parse_args(argv):
     from anchor_node import add_scenario_args
 
@@ -87,11 +92,15 @@ def reexec(a, argv):
     """Re-executes this script with our message types on the paths, in a private netns."""
     env = dict(os.environ)
     env[MARKER] = "1"
-    inst = os.path.join(os.path.abspath(a.ros_build), "install", "quartic_gait")
-    site = os.path.join(inst, "lib", "python3.11", "site-packages")
-    env["PYTHONPATH"] = os.pathsep.join(p for p in (site, env.get("PYTHONPATH")) if p)
-    env["LD_LIBRARY_PATH"] = os.pathsep.join(
-        p for p in (os.path.join(inst, "lib"), env.get("LD_LIBRARY_PATH")) if p)
+    # Every package of the build (quartic_gait; tf2_msgs where .ci/ros_venv.sh built its
+    # stand-in, so that a bag can record /tf too).
+    install = os.path.join(os.path.abspath(a.ros_build), "install")
+    pkgs = sorted(d for d in os.listdir(install) if os.path.isdir(os.path.join(install, d))) \
+        if os.path.isdir(install) else []
+    sites = [os.path.join(install, d, "lib", "python3.11", "site-packages") for d in pkgs]
+    libs = [os.path.join(install, d, "lib") for d in pkgs]
+    env["PYTHONPATH"] = os.pathsep.join([*sites, *filter(None, [env.get("PYTHONPATH")])])
+    env["LD_LIBRARY_PATH"] = os.pathsep.join([*libs, *filter(None, [env.get("LD_LIBRARY_PATH")])])
     env["ROS_DOMAIN_ID"] = str(a.domain_id)
     env.pop("RMW_IMPLEMENTATION", None)  # rclpy's default (Fast DDS): the one the wheels ship
     cmd = [sys.executable, os.path.abspath(__file__), *argv]
@@ -255,6 +264,7 @@ def inner(a) -> int:
             node = subprocess.Popen(node_cmd, stdout=nlog, stderr=subprocess.STDOUT, env=env,
                                     preexec_fn=_die_with_parent)
             procs.append(node)
+            io = anchor_node.RosIO(cfg)
             rec = None
             if a.bag:
                 if os.path.exists(a.bag):
@@ -269,13 +279,18 @@ def inner(a) -> int:
                     time.sleep(0.05)
                 if os.path.exists(ready):
                     os.unlink(ready)
-                # Give the recorder a discovery round on the node's topics before time starts.
-                time.sleep(1.0)
             try:
-                raw = anchor_node.run(cfg, log=log)
+                if rec is not None:
+                    # The recorder subscribes to the anchor's topics and the node's before sim
+                    # time starts, so the bag holds the whole run.
+                    io.wait_for_node(cfg.startup_timeout)
+                    io.wait_for_reader("anchor_bag_recorder", BAG_TOPICS, 60.0)
+                raw = anchor_node.run(cfg, io=io, log=log)
             except anchor_node.NodeSilent as e:
                 print(f"run_anchor: {e}", file=sys.stderr)
                 rc = 2
+            finally:
+                io.close()
             node_info["alive_at_end"] = node.poll() is None
             if rec is not None:
                 stop_process(rec, grace=30.0)

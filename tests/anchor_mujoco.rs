@@ -1,0 +1,210 @@
+//! The MuJoCo monopod runs on the built `quartic_gait_node` through ROS 2 (issue 13, phase 2):
+//! a shortened scenario of `examples/anchor_mujoco/run_anchor.py` (36 s of sim time at the
+//! marathon gait, a `cmd_vel` step 5.46 → 5.0 m/s at 12 s, a 15 N·s push at the first apex
+//! after 24 s), impedance control with `feedback: speed`, and the example's unit tests
+//! (`test_anchor.py`, pytest).
+//!
+//! The run is in lock-step on the node's `/clock` (the anchor owns simulated time and runs as
+//! fast as both processes can go, `--realtime-factor 0`), so nothing here depends on how loaded
+//! the machine is: no wall-clock timing is asserted. `run_anchor.py` puts the node and the
+//! anchor in a private network namespace itself (`tests/netns_run.sh`), on ROS domain 79.
+//!
+//! ROS venv: `$QG_ROS_PYTHON`, else `.venv-ros/bin/python`, with rclpy (the ros-jazzy-* wheels of
+//! `tests/peers/requirements-ros.txt`) and `examples/anchor_mujoco/requirements.txt` (mujoco,
+//! numpy, scipy, matplotlib, pytest, rosbags); colcon build of our messages: `$QG_ROS_BUILD`,
+//! else `.venv-ros-build`. Without them the tests print SKIPPED and pass, unless
+//! `QG_REQUIRE_PEERS=1`.
+#![cfg(feature = "ros")]
+
+use std::path::PathBuf;
+use std::process::Command;
+use std::sync::Mutex;
+
+/// One MuJoCo run at a time: the machine has two cores.
+static SERIAL: Mutex<()> = Mutex::new(());
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+const DOMAIN: &str = "79";
+const EXAMPLE: &str = "examples/anchor_mujoco";
+
+fn skip_or_fail(msg: String) {
+    assert!(
+        std::env::var("QG_REQUIRE_PEERS").as_deref() != Ok("1"),
+        "{msg}"
+    );
+    eprintln!("{msg}");
+}
+
+struct RosEnv {
+    python: String,
+    build: PathBuf,
+    pythonpath: String,
+    ld_library_path: String,
+}
+
+/// The ROS venv and the colcon build, if they can run the anchor (else `None`, reported).
+fn ros_env() -> Option<RosEnv> {
+    let python =
+        std::env::var("QG_ROS_PYTHON").unwrap_or_else(|_| format!("{ROOT}/.venv-ros/bin/python"));
+    let build = PathBuf::from(
+        std::env::var("QG_ROS_BUILD").unwrap_or_else(|_| format!("{ROOT}/.venv-ros-build")),
+    );
+    let inst = build.join("install/quartic_gait");
+    let pythonpath = inst
+        .join("lib/python3.11/site-packages")
+        .display()
+        .to_string();
+    let mut ld = inst.join("lib").display().to_string();
+    if let Ok(old) = std::env::var("LD_LIBRARY_PATH") {
+        ld = format!("{ld}:{old}");
+    }
+    let usable = Command::new(&python)
+        .args([
+            "-c",
+            "import rclpy, mujoco, numpy, scipy, pytest, quartic_gait.msg, nav_msgs.msg, rosgraph_msgs.msg",
+        ])
+        .env("PYTHONPATH", &pythonpath)
+        .env("LD_LIBRARY_PATH", &ld)
+        .status()
+        .is_ok_and(|s| s.success());
+    if !usable {
+        skip_or_fail(format!(
+            "SKIPPED: {python} cannot import rclpy, mujoco, numpy, scipy, pytest and our \
+             colcon-built types from {} (.ci/ros_venv.sh .venv-ros, then \
+             .venv-ros/bin/pip install -r {EXAMPLE}/requirements.txt)",
+            inst.display()
+        ));
+        return None;
+    }
+    Some(RosEnv {
+        python,
+        build,
+        pythonpath,
+        ld_library_path: ld,
+    })
+}
+
+#[test]
+fn anchor_unit_tests() {
+    let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let Some(env) = ros_env() else { return };
+    let status = Command::new("timeout")
+        .args(["-k", "10", "600"])
+        .arg(&env.python)
+        .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "-rfEs"])
+        .arg(format!("{ROOT}/{EXAMPLE}/test_anchor.py"))
+        .env("PYTHONPATH", &env.pythonpath)
+        .env("LD_LIBRARY_PATH", &env.ld_library_path)
+        // The regulated-gait constants of offline_trial.py come from the CLI built with this test.
+        .env("QUARTIC_GAIT_CLI", env!("CARGO_BIN_EXE_quartic_gait"))
+        .current_dir(format!("{ROOT}/{EXAMPLE}"))
+        .status()
+        .expect("run pytest");
+    assert!(status.success(), "test_anchor.py failed");
+}
+
+/// Seconds of sim time, the command step and the push of the shortened scenario.
+const SIM_SECONDS: f64 = 36.0;
+const STEP_T: f64 = 12.0;
+const STEP_V: f64 = 5.0;
+const PUSH_T: f64 = 24.0;
+
+fn num(v: &serde_json::Value, key: &str) -> f64 {
+    v[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{key} missing in {v}"))
+}
+
+#[test]
+fn monopod_runs_on_the_node_through_ros2() {
+    let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let Some(env) = ros_env() else { return };
+    let dir = std::env::temp_dir().join(format!("qg_anchor_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let report = dir.join("report.json");
+    let started = std::time::Instant::now();
+    let status = Command::new("timeout")
+        .args(["-k", "10", "1200"])
+        .arg(&env.python)
+        .arg(format!("{ROOT}/{EXAMPLE}/run_anchor.py"))
+        .args(["--sim-seconds", &SIM_SECONDS.to_string()])
+        .args(["--control", "impedance", "--feedback", "speed"])
+        .args(["--cmd-vel", &format!("{STEP_T}:{STEP_V}")])
+        .args(["--push", &format!("{PUSH_T}:15")])
+        .args(["--realtime-factor", "0", "--domain-id", DOMAIN])
+        .arg("--report")
+        .arg(&report)
+        .args(["--node-bin", env!("CARGO_BIN_EXE_quartic_gait_node")])
+        .arg("--ros-build")
+        .arg(&env.build)
+        .env_remove("RMW_IMPLEMENTATION")
+        .current_dir(ROOT)
+        .status()
+        .expect("run run_anchor.py");
+    eprintln!(
+        "run_anchor.py: {:.1} s wall for {SIM_SECONDS} s of sim time",
+        started.elapsed().as_secs_f64()
+    );
+    let text = std::fs::read_to_string(&report)
+        .unwrap_or_else(|e| panic!("no report {} ({e}); exit {status}", report.display()));
+    let r: serde_json::Value = serde_json::from_str(&text).expect("report JSON");
+    assert!(status.success(), "run_anchor.py exited {status}: {}", r["error"]);
+    assert_eq!(r["fell"], false, "the robot fell: {} at {}", r["fall_reason"], r["fall_time"]);
+    assert!(r["error"].is_null(), "{}", r["error"]);
+    assert!(
+        num(&r, "sim_seconds") >= SIM_SECONDS - 0.01,
+        "ran {} s",
+        r["sim_seconds"]
+    );
+
+    let strides = r["strides"].as_array().expect("strides");
+    assert!(strides.len() >= 90, "only {} strides", strides.len());
+    let err = |s: &serde_json::Value| {
+        (num(s, "apex_speed") - num(s, "commanded_speed")).abs() / num(s, "commanded_speed")
+    };
+    for s in strides {
+        assert!(
+            num(s, "pitch_max_deg") <= 15.0,
+            "|pitch| {} deg at {} s",
+            s["pitch_max_deg"],
+            s["t_apex"]
+        );
+        for k in ["apex_speed", "period", "contact_time", "peak_leg_force"] {
+            assert!(s["template"].get(k).is_some(), "template.{k} missing");
+        }
+    }
+    // The speed step: within 2 % of the command within 25 strides, and it stays there until
+    // the push.
+    let after: Vec<&serde_json::Value> = strides
+        .iter()
+        .filter(|s| num(s, "t_apex") >= STEP_T && num(s, "t_apex") < PUSH_T)
+        .collect();
+    assert!(after.len() > 25, "{} strides after the step", after.len());
+    assert!(after.iter().all(|s| num(s, "commanded_speed") == STEP_V));
+    let settled = after
+        .iter()
+        .position(|s| err(s) <= 0.02)
+        .expect("never within 2 % after the step");
+    assert!(settled < 25, "within 2 % only after {} strides", settled + 1);
+    let worst = after[25..].iter().map(|s| err(s)).fold(0.0, f64::max);
+    assert!(worst <= 0.02, "{:.2} % off after 25 strides", 100.0 * worst);
+    // The push was applied; the speed is back within 2 % and at the end.
+    assert_eq!(r["parameters"]["scenario"]["pushes"].as_array().map(Vec::len), Some(1));
+    let tail: Vec<&serde_json::Value> = strides
+        .iter()
+        .filter(|s| num(s, "t_apex") >= PUSH_T)
+        .collect();
+    let back = tail
+        .iter()
+        .position(|s| err(s) <= 0.02)
+        .expect("never back within 2 % after the push");
+    assert!(back < 30, "back within 2 % only after {} strides", back + 1);
+    let last = strides.last().expect("a stride");
+    assert!(err(last) <= 0.02, "last stride {:.2} % off", 100.0 * err(last));
+    // The node never published a non-finite value and kept running.
+    for (k, v) in r["outputs"]["non_finite"].as_object().expect("non_finite") {
+        assert_eq!(v.as_u64(), Some(0), "non-finite values on {k}");
+    }
+    assert_eq!(r["node"]["alive_at_end"], true, "{}", r["node"]["log_tail"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
