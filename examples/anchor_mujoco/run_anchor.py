@@ -119,6 +119,16 @@ def _die_with_parent():
         pass
 
 
+def process_cpu_seconds(pid: int) -> float | None:
+    """User + system CPU time of a process, all its threads [s] (Linux /proc)."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (OSError, IndexError, ValueError):
+        return None
+
+
 def stop_process(p: subprocess.Popen, grace: float = 5.0) -> int | None:
     """SIGINT, then SIGKILL after ``grace`` seconds; returns the exit status."""
     if p.poll() is None:
@@ -256,6 +266,7 @@ def inner(a) -> int:
     rc = 0
     raw = None
     node_info = {}
+    cpu = {}
     t_start = time.monotonic()
     # SIGTERM (e.g. a test harness's timeout) ends the run like SIGINT: children are stopped.
     signal.signal(signal.SIGTERM, _raise_interrupt)
@@ -285,7 +296,11 @@ def inner(a) -> int:
                     # time starts, so the bag holds the whole run.
                     io.wait_for_node(cfg.startup_timeout)
                     io.wait_for_reader("anchor_bag_recorder", BAG_TOPICS, 60.0)
+                cpu0, ncpu0 = time.process_time(), process_cpu_seconds(node.pid)
                 raw = anchor_node.run(cfg, io=io, log=log)
+                cpu["anchor_s"] = time.process_time() - cpu0
+                n1 = process_cpu_seconds(node.pid)
+                cpu["node_s"] = (n1 - ncpu0) if n1 is not None and ncpu0 is not None else None
             except anchor_node.NodeSilent as e:
                 print(f"run_anchor: {e}", file=sys.stderr)
                 rc = 2
@@ -316,6 +331,11 @@ def inner(a) -> int:
         rc = 2
     report, rtrace, ttrace = build_report(a, feedback, node_cmd, raw, node_info)
     report["wall_seconds_total"] = time.monotonic() - t_start
+    # CPU time over the run (all threads): what the two processes cost per simulated second.
+    sim = max(raw["sim_seconds"], 1e-9)
+    report["cpu"] = dict(cpu, anchor_s_per_sim_s=cpu.get("anchor_s", 0.0) / sim,
+                         node_s_per_sim_s=(cpu["node_s"] / sim) if cpu.get("node_s") is not None
+                         else None)
     with open(a.report, "w") as f:
         json.dump(_finite(report), f, indent=1, allow_nan=False, default=_json_default)
     if a.trace:
