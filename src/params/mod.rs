@@ -5,22 +5,34 @@
 //!   (node-name blocks with `/**`, `/**/node`, `/ns/*` wildcards, nested maps flattened to
 //!   `a.b`, rcl's scalar typing, homogeneous arrays), errors as `file:line:col: message`.
 //! - [`parse_override`]: `-p name:=value`.
-//! - [`parse_ros_args`]: the `--ros-args ... --` sections of a command line.
+//! - [`parse_ros_args`]: the `--ros-args ... --` sections of a command line, with the `-r`
+//!   remapping rules resolved by [`apply_remap`].
 //! - [`ParameterSet::from_sources`]: defaults < files < `-p` overrides.
+//!
+//! The files, each importing only those listed before it: `value` (values and their origin),
+//! `scalar` (rcl's typing of one scalar), `yaml` (the YAML tree), `yaml_value` (YAML nodes as
+//! values), `names` (rmw's and rcl's name rules), `overrides`, `remap`, `ros_args`,
+//! `file_error`, `node_blocks` (node-name blocks and their matching), `file`, `set`.
 
-mod args;
 mod file;
+mod file_error;
+mod names;
+mod node_blocks;
+mod overrides;
+mod remap;
+mod ros_args;
+mod scalar;
 mod set;
 mod value;
 mod yaml;
+mod yaml_value;
 
-pub use args::{
-    LogLevel, NodeParam, OverrideError, Remap, RosArgs, RosArgsError, apply_remap,
-    fully_qualified_name, parse_override, parse_ros_args, validate_namespace, validate_node_name,
-};
-pub use file::{
-    FileLocation, PARAMS_KEY, ParamFileError, load_params_file, node_name_matches,
-    parse_params_file,
-};
+pub use file::{load_params_file, parse_params_file};
+pub use file_error::{FileLocation, ParamFileError};
+pub use names::{fully_qualified_name, validate_namespace, validate_node_name};
+pub use node_blocks::{PARAMS_KEY, node_name_matches};
+pub use overrides::{OverrideError, parse_override};
+pub use remap::Remap;
+pub use ros_args::{LogLevel, NodeParam, RosArgs, RosArgsError, apply_remap, parse_ros_args};
 pub use set::ParameterSet;
 pub use value::{Origin, Parameter, ParameterValue};

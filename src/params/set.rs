@@ -3,7 +3,8 @@
 use std::collections::HashMap;
 use std::path::PathBuf;
 
-use super::file::{ParamFileError, load_params_file};
+use super::file::load_params_file;
+use super::file_error::ParamFileError;
 use super::value::{Origin, Parameter, ParameterValue};
 
 /// Parameters by name, in order of first appearance; each remembers where its value came from.

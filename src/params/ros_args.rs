@@ -3,156 +3,10 @@
 use std::fmt;
 use std::path::PathBuf;
 
-use super::file::{ValueError, array_of, scalar_of};
+use super::names::validate_node_name;
+use super::overrides::{OverrideError, parse_override};
+use super::remap::{Remap, first_rule, remap_name};
 use super::value::ParameterValue;
-use super::yaml::{Node, Pos, parse_documents};
-
-/// Why a `name:=value` override was rejected.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum OverrideError {
-    /// No `:=` in the argument.
-    #[error("'{arg}': expected name:=value")]
-    MissingAssign {
-        /// The argument as given.
-        arg: String,
-    },
-    /// Nothing before `:=`.
-    #[error("'{arg}': empty parameter name before ':='")]
-    EmptyName {
-        /// The argument as given.
-        arg: String,
-    },
-    /// A name that is not `token(.token)*` (tokens of letters, digits, `_`; `/` also separates).
-    #[error("invalid parameter name '{name}': {reason}")]
-    InvalidName {
-        /// The name.
-        name: String,
-        /// The rule broken.
-        reason: &'static str,
-    },
-    /// A value that is not a non-null YAML scalar or homogeneous flow sequence.
-    #[error("invalid value for parameter '{name}': {reason}")]
-    InvalidValue {
-        /// The parameter.
-        name: String,
-        /// What is wrong.
-        reason: String,
-    },
-}
-
-/// Parses `name:=value` as `-p` does: the value is typed as a YAML scalar or flow sequence by
-/// the same rules as a parameter file (`60` integer, `true` bool, `odom` string,
-/// `[1.0,2.0]` double array, `'60'` string).
-pub fn parse_override(s: &str) -> Result<(String, ParameterValue), OverrideError> {
-    let Some((name, value)) = s.split_once(":=") else {
-        return Err(OverrideError::MissingAssign { arg: s.to_owned() });
-    };
-    if name.is_empty() {
-        return Err(OverrideError::EmptyName { arg: s.to_owned() });
-    }
-    validate_param_name(name).map_err(|reason| OverrideError::InvalidName {
-        name: name.to_owned(),
-        reason,
-    })?;
-    let value = parse_value_text(name, value).map_err(|reason| OverrideError::InvalidValue {
-        name: name.to_owned(),
-        reason,
-    })?;
-    Ok((name.to_owned(), value))
-}
-
-/// rcl's `rcl_parse_yaml_value`: one scalar or one sequence of scalars.
-fn parse_value_text(name: &str, text: &str) -> Result<ParameterValue, String> {
-    let docs = parse_documents(text).map_err(|e| format!("malformed YAML: {}", e.message))?;
-    let node = match docs.as_slice() {
-        [] => return Err("empty value (quote it, '', for an empty string)".into()),
-        [node] => node,
-        _ => return Err("more than one YAML document".into()),
-    };
-    let r = match node {
-        Node::Scalar { .. } => scalar_of(node, Pos::default(), name).map(|s| s.into_value()),
-        Node::Seq { items, .. } => array_of(items, Pos::default(), name),
-        Node::Map { .. } => return Err("a mapping cannot be a parameter value".into()),
-    };
-    r.map_err(|e| match e {
-        ValueError::Null { .. } => "null value".to_owned(),
-        ValueError::Mixed { first, found, .. } => format!("mixed-type array ({first} and {found})"),
-        ValueError::Empty { .. } => "empty array (its type cannot be inferred)".to_owned(),
-        ValueError::Nested { found, .. } => {
-            format!("array elements must be scalars, found {found}")
-        }
-    })
-}
-
-fn validate_param_name(name: &str) -> Result<(), &'static str> {
-    for token in name.split(['.', '/']) {
-        if token.is_empty() {
-            return Err("empty component (leading, trailing or doubled '.' or '/')");
-        }
-        if !token
-            .bytes()
-            .all(|c| c.is_ascii_alphanumeric() || c == b'_')
-        {
-            return Err("only letters, digits, '_', '.' and '/' are allowed");
-        }
-        if token.as_bytes()[0].is_ascii_digit() {
-            return Err("a component must not start with a digit");
-        }
-    }
-    Ok(())
-}
-
-/// rmw's node-name rule: `[A-Za-z_][A-Za-z0-9_]*`, at most 255 characters.
-pub fn validate_node_name(name: &str) -> Result<(), &'static str> {
-    let Some(first) = name.bytes().next() else {
-        return Err("must not be empty");
-    };
-    if !name.bytes().all(|c| c.is_ascii_alphanumeric() || c == b'_') {
-        return Err("only letters, digits and '_' are allowed");
-    }
-    if first.is_ascii_digit() {
-        return Err("must not start with a digit");
-    }
-    if name.len() > 255 {
-        return Err("longer than 255 characters");
-    }
-    Ok(())
-}
-
-/// rmw's namespace rule: absolute, levels `[A-Za-z_][A-Za-z0-9_]*` separated by single `/`,
-/// no trailing `/` (except the root `/`).
-pub fn validate_namespace(ns: &str) -> Result<(), &'static str> {
-    if ns.is_empty() {
-        return Err("must not be empty");
-    }
-    if !ns.starts_with('/') {
-        return Err("must be absolute (start with '/')");
-    }
-    if ns == "/" {
-        return Ok(());
-    }
-    if ns.ends_with('/') {
-        return Err("must not end with '/'");
-    }
-    if ns.len() > 255 {
-        return Err("longer than 255 characters");
-    }
-    for level in ns[1..].split('/') {
-        if level.is_empty() {
-            return Err("must not contain '//'");
-        }
-        if !level
-            .bytes()
-            .all(|c| c.is_ascii_alphanumeric() || c == b'_')
-        {
-            return Err("only letters, digits, '_' and '/' are allowed");
-        }
-        if level.as_bytes()[0].is_ascii_digit() {
-            return Err("a level must not start with a digit");
-        }
-    }
-    Ok(())
-}
 
 /// A logger severity (`--log-level`), matched case-insensitively as rcutils does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -193,18 +47,6 @@ impl fmt::Display for LogLevel {
             Self::Fatal => "fatal",
         })
     }
-}
-
-/// One `-r [node:]from:=to` rule. `from` is `__node` (also written `__name`) or `__ns` for the
-/// node-name and namespace rules, else a topic/service name.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Remap {
-    /// The node the rule is restricted to (`nodename:from:=to`), matched against the node's name.
-    pub node: Option<String>,
-    /// The name to replace (relative, absolute or `~/private`), or `__node`/`__ns`.
-    pub from: String,
-    /// The replacement (for `__ns`, normalised to an absolute namespace).
-    pub to: String,
 }
 
 /// A `-p nodename:name:=value` override, for one node only.
@@ -291,6 +133,24 @@ pub enum RosArgsError {
 ///
 /// As in rcl, `--ros-args` opens a section (several allowed), `--` closes it, `--ros-args`
 /// inside a section is ignored and `--` outside one is a user argument.
+///
+/// ```
+/// use quartic_gait::params::{LogLevel, ParameterValue, parse_ros_args};
+///
+/// let argv: Vec<String> = "node --steps 3 --ros-args -p mass:=60 -r __ns:=robot \
+///                          -r leg_force:=force --log-level WARN -- extra"
+///     .split_whitespace()
+///     .map(String::from)
+///     .collect();
+/// let a = parse_ros_args(&argv)?;
+/// assert_eq!(a.user_args, ["node", "--steps", "3", "extra"]);
+/// assert_eq!(a.params, [("mass".to_string(), ParameterValue::Integer(60))]);
+/// assert_eq!(a.namespace.as_deref(), Some("/robot"));
+/// assert_eq!(a.log_level, Some(LogLevel::Warn));
+/// let node = "quartic_gait_node";
+/// assert_eq!(quartic_gait::params::apply_remap(&a, node, "leg_force"), "/robot/force");
+/// # Ok::<(), quartic_gait::params::RosArgsError>(())
+/// ```
 pub fn parse_ros_args(args: &[String]) -> Result<RosArgs, RosArgsError> {
     let mut out = RosArgs::default();
     let mut in_ros = false;
@@ -370,101 +230,33 @@ fn parse_param_arg(arg: &str, out: &mut RosArgs) -> Result<(), RosArgsError> {
     }
     Ok(())
 }
-
-/// `-r [node:]from:=to`, including `__node`/`__name` and `__ns`.
+/// `-r [node:]from:=to`: the rule, and the node name and namespace it sets if it is the first
+/// untargeted `__node` or `__ns` rule.
 fn parse_remap_arg(arg: &str, out: &mut RosArgs) -> Result<(), RosArgsError> {
-    let err = |reason: String| RosArgsError::Remap {
+    let rule = Remap::parse(arg).map_err(|reason| RosArgsError::Remap {
         arg: arg.to_owned(),
         reason,
-    };
-    let Some((lhs, to)) = arg.split_once(":=") else {
-        return Err(err("expected from:=to".into()));
-    };
-    let (node, from) = match lhs.split_once(':') {
-        Some((node, from)) => {
-            validate_node_name(node)
-                .map_err(|r| err(format!("invalid node name '{node}': {r}")))?;
-            (Some(node.to_owned()), from)
-        }
-        None => (None, lhs),
-    };
-    let (from, to) = match from {
-        "__node" | "__name" => {
-            validate_node_name(to).map_err(|r| err(format!("invalid node name '{to}': {r}")))?;
-            ("__node".to_owned(), to.to_owned())
-        }
-        "__ns" => {
-            // rcl/rclcpp make a relative namespace absolute.
-            let ns = if to.starts_with('/') {
-                to.to_owned()
-            } else {
-                format!("/{to}")
-            };
-            validate_namespace(&ns).map_err(|r| err(format!("invalid namespace '{to}': {r}")))?;
-            ("__ns".to_owned(), ns)
-        }
-        _ => {
-            validate_remap_name(from).map_err(|r| err(format!("invalid name '{from}': {r}")))?;
-            validate_remap_name(to).map_err(|r| err(format!("invalid name '{to}': {r}")))?;
-            (from.to_owned(), to.to_owned())
-        }
-    };
-    if node.is_none() {
-        match from.as_str() {
-            "__node" if out.node_name.is_none() => out.node_name = Some(to.clone()),
-            "__ns" if out.namespace.is_none() => out.namespace = Some(to.clone()),
+    })?;
+    if rule.node.is_none() {
+        match rule.from.as_str() {
+            "__node" if out.node_name.is_none() => out.node_name = Some(rule.to.clone()),
+            "__ns" if out.namespace.is_none() => out.namespace = Some(rule.to.clone()),
             _ => {}
         }
     }
-    out.remaps.push(Remap { node, from, to });
-    Ok(())
-}
-
-/// A topic or service name as rcl accepts it before expansion: levels of letters, digits and
-/// `_`, separated by `/`, optionally starting with `/` or `~`, with `{node}`/`{ns}`.
-fn validate_remap_name(name: &str) -> Result<(), &'static str> {
-    if name.is_empty() {
-        return Err("must not be empty");
-    }
-    let body = name.strip_prefix('~').unwrap_or(name);
-    if body.starts_with('~') || body.contains('~') {
-        return Err("'~' may only start a name");
-    }
-    let body = body.strip_prefix('/').unwrap_or(body);
-    if body.is_empty() {
-        return if name == "~" {
-            Ok(())
-        } else {
-            Err("no name after the '/'")
-        };
-    }
-    for level in body.split('/') {
-        let ok = match level {
-            "" => false,
-            "{node}" | "{ns}" | "{namespace}" => true,
-            _ => {
-                level
-                    .bytes()
-                    .all(|c| c.is_ascii_alphanumeric() || c == b'_')
-                    && !level.as_bytes()[0].is_ascii_digit()
-            }
-        };
-        if !ok {
-            return Err("levels are letters, digits and '_', not starting with a digit");
-        }
-    }
+    out.remaps.push(rule);
     Ok(())
 }
 
 impl RosArgs {
     /// The node's name after remapping: the first `__node` rule for `original` or for any node.
     pub fn resolved_node_name<'a>(&'a self, original: &'a str) -> &'a str {
-        self.first_rule("__node", original).unwrap_or(original)
+        first_rule(&self.remaps, "__node", original).unwrap_or(original)
     }
 
     /// The node's namespace after remapping (`/` if no `__ns` rule applies).
     pub fn resolved_namespace<'a>(&'a self, original_node_name: &str) -> &'a str {
-        self.first_rule("__ns", original_node_name).unwrap_or("/")
+        first_rule(&self.remaps, "__ns", original_node_name).unwrap_or("/")
     }
 
     /// `-p` overrides for `node_name`: the untargeted ones, then those targeting it.
@@ -476,44 +268,6 @@ impl RosArgs {
             .map(|p| (p.name.clone(), p.value.clone()));
         self.params.iter().cloned().chain(targeted).collect()
     }
-
-    fn first_rule(&self, from: &str, node_name: &str) -> Option<&str> {
-        self.remaps
-            .iter()
-            .find(|r| r.from == from && r.node.as_deref().is_none_or(|n| n == node_name))
-            .map(|r| r.to.as_str())
-    }
-}
-
-/// `/node` in the root namespace, `/ns/node` otherwise; tolerates a missing leading or an
-/// extra trailing `/` in `namespace`.
-pub fn fully_qualified_name(namespace: &str, node: &str) -> String {
-    let ns = namespace.trim_matches('/');
-    if ns.is_empty() {
-        format!("/{node}")
-    } else {
-        format!("/{ns}/{node}")
-    }
-}
-
-/// rcl's name expansion: `~` is the node's FQN, `{node}`/`{ns}` are substituted, a relative
-/// name goes under the namespace.
-fn expand_name(name: &str, node: &str, ns: &str) -> String {
-    let fqn = fully_qualified_name(ns, node);
-    let ns_abs = fully_qualified_name(ns, "");
-    let ns_abs = ns_abs.trim_end_matches('/');
-    let ns_sub = if ns_abs.is_empty() { "/" } else { ns_abs };
-    let name = name
-        .replace("{node}", node)
-        .replace("{namespace}", ns_sub)
-        .replace("{ns}", ns_sub);
-    if let Some(rest) = name.strip_prefix('~') {
-        return format!("{fqn}{rest}");
-    }
-    if name.starts_with('/') {
-        return name;
-    }
-    format!("{ns_abs}/{name}")
 }
 
 /// Applies the `-r` rules to a topic or service `name` used by the node created as
@@ -527,13 +281,7 @@ fn expand_name(name: &str, node: &str, ns: &str) -> String {
 pub fn apply_remap(args: &RosArgs, node_name: &str, name: &str) -> String {
     let node = args.resolved_node_name(node_name);
     let ns = args.resolved_namespace(node_name);
-    let expanded = expand_name(name, node, ns);
-    args.remaps
-        .iter()
-        .filter(|r| !r.from.starts_with("__"))
-        .filter(|r| r.node.as_deref().is_none_or(|n| n == node))
-        .find(|r| expand_name(&r.from, node, ns) == expanded)
-        .map_or(expanded.clone(), |r| expand_name(&r.to, node, ns))
+    remap_name(&args.remaps, node, ns, name)
 }
 
 #[cfg(test)]
@@ -542,81 +290,6 @@ mod tests {
 
     fn args(s: &str) -> Vec<String> {
         s.split_whitespace().map(str::to_owned).collect()
-    }
-
-    #[test]
-    fn overrides_are_typed_as_yaml() {
-        assert_eq!(
-            parse_override("mass:=60").unwrap(),
-            ("mass".into(), ParameterValue::Integer(60))
-        );
-        assert_eq!(
-            parse_override("use_sim_time:=true").unwrap().1,
-            ParameterValue::Bool(true)
-        );
-        assert_eq!(
-            parse_override("frame:=odom").unwrap().1,
-            ParameterValue::String("odom".into())
-        );
-        assert_eq!(
-            parse_override("xs:=[1.0,2.0]").unwrap().1,
-            ParameterValue::DoubleArray(vec![1.0, 2.0])
-        );
-        assert_eq!(
-            parse_override("s:='60'").unwrap().1,
-            ParameterValue::String("60".into())
-        );
-        assert_eq!(
-            parse_override("s:=''").unwrap().1,
-            ParameterValue::String(String::new())
-        );
-        assert_eq!(
-            parse_override("url:=a:=b").unwrap().1,
-            ParameterValue::String("a:=b".into())
-        );
-        assert_eq!(
-            parse_override("gains.kp:=1e3").unwrap(),
-            ("gains.kp".into(), ParameterValue::Double(1000.0))
-        );
-    }
-
-    #[test]
-    fn override_errors() {
-        assert!(matches!(
-            parse_override("mass=60"),
-            Err(OverrideError::MissingAssign { .. })
-        ));
-        assert!(matches!(
-            parse_override(":=60"),
-            Err(OverrideError::EmptyName { .. })
-        ));
-        assert!(matches!(
-            parse_override("ma ss:=60"),
-            Err(OverrideError::InvalidName { .. })
-        ));
-        assert!(matches!(
-            parse_override("a..b:=60"),
-            Err(OverrideError::InvalidName { .. })
-        ));
-        for bad in [
-            "x:=",
-            "x:=~",
-            "x:=[]",
-            "x:=[1, a]",
-            "x:={a: 1}",
-            "x:=[[1]]",
-            "x:=[1",
-        ] {
-            let e = parse_override(bad).unwrap_err();
-            assert!(
-                matches!(e, OverrideError::InvalidValue { .. }),
-                "{bad}: {e}"
-            );
-        }
-        assert_eq!(
-            parse_override("xs:=[1, 2.0]").unwrap_err().to_string(),
-            "invalid value for parameter 'xs': mixed-type array (integer and double)"
-        );
     }
 
     #[test]
@@ -760,21 +433,5 @@ mod tests {
             e("--ros-args -p mass").to_string(),
             "-p mass: 'mass': expected name:=value"
         );
-    }
-
-    #[test]
-    fn names() {
-        assert_eq!(fully_qualified_name("/", "n"), "/n");
-        assert_eq!(fully_qualified_name("", "n"), "/n");
-        assert_eq!(fully_qualified_name("/robot", "n"), "/robot/n");
-        assert_eq!(fully_qualified_name("robot/", "n"), "/robot/n");
-        assert!(validate_namespace("/").is_ok());
-        assert!(validate_namespace("/a/b_2").is_ok());
-        assert!(validate_namespace("a").is_err());
-        assert!(validate_namespace("/2a").is_err());
-        assert!(validate_node_name("quartic_gait_node").is_ok());
-        assert!(validate_node_name("_n").is_ok());
-        assert!(validate_node_name("a-b").is_err());
-        assert!(validate_node_name("").is_err());
     }
 }
