@@ -2,6 +2,7 @@
 //! convergence protocol, and Newton shooting for its fixed point.
 
 pub mod apex_map;
+pub mod figure_data;
 pub mod floquet;
 pub mod hopper;
 pub mod oscillation;
