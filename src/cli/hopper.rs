@@ -9,6 +9,8 @@ use serde_json::{Value, json};
 use std::io::Write;
 
 /// Arguments of `hopper` (defaults: the paper's §4.1 example).
+// The field docs are the `--help` text, printed as written: units stay in brackets there.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Args, Debug)]
 pub struct HopperArgs {
     /// Total mass m [kg].

@@ -8,6 +8,8 @@ use std::io::Write;
 use std::path::PathBuf;
 
 /// Arguments of `plot`.
+// The field docs are the `--help` text, printed as written: units stay in brackets there.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Args, Debug)]
 pub struct PlotArgs {
     /// Which figure: oscillator, accelerated, hop, apex-convergence, force, slip-return-map.

@@ -11,6 +11,8 @@ use std::io::Write;
 use std::path::PathBuf;
 
 /// Arguments of `simulate`.
+// The field docs are the `--help` text, printed as written: units stay in brackets there.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
     #[command(flatten)]

@@ -31,6 +31,8 @@ pub enum SlipCommand {
 }
 
 /// Arguments of `slip steps`.
+// The field docs are the `--help` text, printed as written: units stay in brackets there.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Args, Debug)]
 pub struct StepsArgs {
     /// Leg stiffness k [N/m].
@@ -63,6 +65,8 @@ pub struct StepsArgs {
 }
 
 /// Arguments of `slip a0`.
+// The field docs are the `--help` text, printed as written: units stay in brackets there.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Args, Debug)]
 pub struct A0Args {
     /// Angle of attack α0 [deg], in (0, 90).

@@ -273,7 +273,7 @@ impl Figure for Panels {
     }
 }
 
-/// A title font size that fits `text` across the width of `area` [px].
+/// A title font size that fits `text` across the width of `area` (px).
 pub fn title_size<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, text: &str) -> u32 {
     let (w, h) = area.dim_in_pixel();
     let chars = text.chars().count().max(1) as u32;

@@ -8,7 +8,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 /// The a = 0 fixed point of §4.3 (dimensionless: heights in ℓ0, stiffness k̃ = k·ℓ0/(m·g)).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct A0FixedPoint {
-    /// Angle of attack α0 [rad].
+    /// Angle of attack α0 (rad).
     pub angle_of_attack: f64,
     /// Dimensionless system energy Ẽs.
     pub energy: f64,
@@ -20,7 +20,7 @@ pub struct A0FixedPoint {
     pub min_k_tilde: f64,
     /// The fixed-point apex height y*/ℓ0, eq. (30).
     pub apex_height: f64,
-    /// The swept angle Δφ = 2α0 − π of the symmetric contact [rad], eq. (28).
+    /// The swept angle Δφ = 2α0 − π of the symmetric contact (rad), eq. (28).
     pub swept_angle: f64,
 }
 
@@ -85,7 +85,7 @@ pub fn a0_swept_angle(k_tilde: f64, alpha0: f64, energy: f64) -> Result<f64, Sli
     Ok(-2.0 / s * (FRAC_PI_2 + 2.0 * q / s))
 }
 
-/// The a = 0 fixed point for α0 [rad] and Ẽs: eqs. (30), (32)–(34), (28).
+/// The a = 0 fixed point for α0 (rad) and Ẽs: eqs. (30), (32)–(34), (28).
 pub fn a0_fixed_point(alpha0: f64, energy: f64) -> Result<A0FixedPoint, SlipError> {
     let k_tilde = a0_stiffness(alpha0, energy)?;
     Ok(A0FixedPoint {

@@ -64,18 +64,18 @@ impl ApproxStance {
     pub fn b(&self) -> f64 {
         self.b
     }
-    /// The stance frequency ω̂0 = √(k/m + 3·φ̇_TD²) [rad/s], eq. (12).
+    /// The stance frequency ω̂0 = √(k/m + 3·φ̇_TD²) (rad/s), eq. (12).
     pub fn frequency(&self) -> f64 {
         self.omega_hat
     }
 
-    /// Leg length r(t) [m], eqs. (19)/(21).
+    /// Leg length r(t) (m), eqs. (19)/(21).
     pub fn radius(&self, t: f64) -> f64 {
         let (s, co) = (self.omega_hat * t).sin_cos();
         self.leg_length * (1.0 + self.a * (1.0 - co) - self.c * s)
     }
 
-    /// Leg angle φ(t) [rad], eqs. (20)/(22).
+    /// Leg angle φ(t) (rad), eqs. (20)/(22).
     pub fn angle(&self, t: f64) -> f64 {
         let (s, co) = (self.omega_hat * t).sin_cos();
         self.phi_td
@@ -83,18 +83,18 @@ impl ApproxStance {
             + 2.0 * self.omega / self.omega_hat * (self.a * s + self.c * (1.0 - co))
     }
 
-    /// Contact time t_c = [π + 2·arcsin(−a/b)]/ω̂0 [s], eq. (23).
+    /// Contact time t_c = [π + 2·arcsin(−a/b)]/ω̂0 (s), eq. (23).
     pub fn contact_time(&self) -> f64 {
         (PI + 2.0 * (-self.a / self.b).asin()) / self.omega_hat
     }
 
-    /// Swept angle Δφ = 2·ω/ω̂0·[(1 − 2a)·arccos(a/b) + 2·√(b² − a²)] [rad], eq. (18).
+    /// Swept angle Δφ = 2·ω/ω̂0·[(1 − 2a)·arccos(a/b) + 2·√(b² − a²)] (rad), eq. (18).
     pub fn swept_angle(&self) -> f64 {
         2.0 * self.omega / self.omega_hat
             * ((1.0 - 2.0 * self.a) * (self.a / self.b).acos() + 2.0 * self.c)
     }
 
-    /// Largest compression Δℓ_max = ℓ0·(b − a) [m] (Fig. 2, eq. 15).
+    /// Largest compression Δℓ_max = ℓ0·(b − a) (m), Fig. 2 and eq. (15).
     pub fn max_compression(&self) -> f64 {
         self.leg_length * (self.b - self.a)
     }
@@ -134,7 +134,7 @@ pub struct ApproxSlipMap {
 }
 
 impl ApproxSlipMap {
-    /// The map at the system energy `energy` [J] (finite, > 0).
+    /// The map at the system energy `energy` (J; finite, > 0).
     pub fn new(params: SlipParams, energy: f64) -> Result<Self, SlipError> {
         check("energy", energy, energy > 0.0, "must be > 0 J")?;
         let (sin_a, cos_a) = params.angle_of_attack.sin_cos();
@@ -166,7 +166,7 @@ impl ApproxSlipMap {
         &self.params
     }
 
-    /// The system energy E_s [J].
+    /// The system energy E_s (J).
     pub fn energy(&self) -> f64 {
         self.energy
     }
@@ -216,7 +216,7 @@ impl ApproxSlipMap {
         bracket * bracket / mg + p.leg_length * (a0 - dphi).sin()
     }
 
-    /// One step from the apex `y` [m]: eqs. (24), (12), (18), (5), (25); allocation-free.
+    /// One step from the apex `y` (m): eqs. (24), (12), (18), (5), (25); allocation-free.
     ///
     /// Fails when the apex is outside [ℓ0·sin α0, E_s/(m·g)], when the radial solution reaches
     /// r ≤ 0 or takes off below the ground (fall), or when ẋ_TO or ẏ_TO is negative (Fig. 5).

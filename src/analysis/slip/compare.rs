@@ -10,11 +10,11 @@ use crate::model::slip::{Polar, SlipParams};
 /// Contact time, largest compression and swept angle of one stance.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct StanceSummary {
-    /// Contact time t_c [s].
+    /// Contact time t_c (s).
     pub contact_time: f64,
-    /// Largest leg compression Δℓ_max [m].
+    /// Largest leg compression Δℓ_max (m).
     pub max_compression: f64,
-    /// Swept angle Δφ [rad].
+    /// Swept angle Δφ (rad).
     pub swept_angle: f64,
 }
 
@@ -25,9 +25,9 @@ pub struct StanceComparison {
     pub numerical: StanceSummary,
     /// The approximate stance.
     pub approximate: StanceSummary,
-    /// max |r_approx(t) − r_num(t)| over the common contact [m].
+    /// max |r_approx(t) − r_num(t)| over the common contact (m).
     pub max_radial_error: f64,
-    /// max |φ_approx(t) − φ_num(t)| over the common contact [rad].
+    /// max |φ_approx(t) − φ_num(t)| over the common contact (rad).
     pub max_angle_error: f64,
 }
 

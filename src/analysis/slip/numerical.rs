@@ -39,16 +39,16 @@ pub enum StanceEnd {
 pub struct NumericalStance {
     /// How it ended.
     pub end: StanceEnd,
-    /// Contact time t_c [s] (time to the end).
+    /// Contact time t_c (s): the time to the end.
     pub contact_time: f64,
-    /// Largest leg compression Δℓ_max [m].
+    /// Largest leg compression Δℓ_max (m).
     pub max_compression: f64,
-    /// Angle swept Δφ = φ_end − φ_TD [rad] (negative running forward).
+    /// Angle swept Δφ = φ_end − φ_TD (rad; negative running forward).
     pub swept_angle: f64,
 }
 
 impl NumericalSlipMap {
-    /// The map at the system energy `energy` [J] (finite, > 0).
+    /// The map at the system energy `energy` (J; finite, > 0).
     pub fn new(params: SlipParams, energy: f64, tol: Tolerance) -> Result<Self, SlipError> {
         check("energy", energy, energy > 0.0, "must be > 0 J")?;
         Ok(Self {

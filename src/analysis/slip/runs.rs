@@ -142,7 +142,7 @@ pub fn stability_edge(
     Ok(0.5 * (a + b))
 }
 
-/// A fixed point y* = y_{i+1}(y*) of an apex map by the secant method from `guess` [m].
+/// A fixed point y* = y_{i+1}(y*) of an apex map by the secant method from `guess` (m).
 pub fn fixed_point(map: &impl ApexReturnMap, guess: f64) -> Result<f64, SlipError> {
     let f = |y: f64| -> Result<f64, SlipError> {
         match map.step(y)? {

@@ -17,7 +17,7 @@ pub enum SlipError {
     /// The stance neither lifted off nor fell.
     #[error("the stance did not end within {duration} s (no liftoff and no fall)")]
     NoLiftoff {
-        /// How long the stance was followed [s].
+        /// How long the stance was followed (s).
         duration: f64,
     },
     /// The a = 0 relations need Ẽs ≥ Ẽs_min(α0), eq. (32).
@@ -49,7 +49,7 @@ pub enum SlipError {
     /// The fixed-point search failed.
     #[error("no fixed point of the apex map found near y = {guess} m ({reason})")]
     NoFixedPoint {
-        /// Start of the search [m].
+        /// Start of the search (m).
         guess: f64,
         /// Why it stopped.
         reason: &'static str,
@@ -62,28 +62,28 @@ pub enum SlipError {
 pub enum StepFailure {
     /// The apex is below the touchdown height ℓ0·sin α0: the leg would be in the ground.
     NoTouchdown {
-        /// Apex height [m].
+        /// Apex height (m).
         apex_height: f64,
-        /// ℓ0·sin α0 [m].
+        /// ℓ0·sin α0 (m).
         touchdown_height: f64,
     },
     /// The apex is above E_s/(m·g): no forward speed is left (eq. 27 has no real root).
     NotEnoughEnergy {
-        /// Apex height [m].
+        /// Apex height (m).
         apex_height: f64,
-        /// E_s/(m·g) [m].
+        /// E_s/(m·g) (m).
         max_height: f64,
     },
     /// The centre of mass reached the ground in stance.
     Fell,
     /// Negative horizontal take-off velocity (running backwards, Fig. 5 (i)).
     Backward {
-        /// ẋ_TO [m/s].
+        /// ẋ_TO (m/s).
         speed: f64,
     },
     /// Negative vertical take-off velocity (Fig. 5 (i)).
     Descending {
-        /// ẏ_TO [m/s].
+        /// ẏ_TO (m/s).
         vertical_speed: f64,
     },
 }
@@ -119,7 +119,7 @@ impl std::fmt::Display for StepFailure {
 /// One application of an apex return map.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum StepOutcome {
-    /// The next apex height y_{i+1} [m].
+    /// The next apex height y_{i+1} (m).
     Apex(f64),
     /// The step failed.
     Failed(StepFailure),
@@ -129,9 +129,9 @@ pub enum StepOutcome {
 pub trait ApexReturnMap {
     /// The model parameters.
     fn params(&self) -> &SlipParams;
-    /// The system energy E_s [J].
+    /// The system energy E_s (J).
     fn energy(&self) -> f64;
-    /// One step from the apex height `y` [m].
+    /// One step from the apex height `y` (m).
     fn step(&self, y: f64) -> Result<StepOutcome, SlipError>;
 }
 

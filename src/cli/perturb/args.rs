@@ -18,6 +18,8 @@ pub enum PhaseArg {
 }
 
 /// Arguments of `perturb`.
+// The field docs are the `--help` text, printed as written: units stay in brackets there.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Args, Debug)]
 pub struct PerturbArgs {
     /// ROS 2 parameter file of the unperturbed gait; may repeat.

@@ -12,6 +12,8 @@ use clap::Args;
 use std::io::Write;
 
 /// Arguments of `stability-map eps-delta`.
+// The field docs are the `--help` text, printed as written: units stay in brackets there.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Args, Debug)]
 pub struct EpsDeltaArgs {
     /// Energy-regulation grid START:STOP:COUNT [1/m²].

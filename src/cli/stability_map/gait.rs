@@ -9,6 +9,8 @@ use clap::Args;
 use std::io::Write;
 
 /// Arguments of `stability-map gait`.
+// The field docs are the `--help` text, printed as written: units stay in brackets there.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Args, Debug)]
 pub struct GaitMapArgs {
     /// Speed grid START:STOP:COUNT [m/s].

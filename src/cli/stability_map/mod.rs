@@ -37,6 +37,8 @@ pub enum MapCommand {
 }
 
 /// Output options shared by the sweeps.
+// The field docs are the `--help` text, printed as written: units stay in brackets there.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Args, Debug, Clone)]
 pub struct MapOutput {
     /// Write every cell as CSV (`-`: standard output).

@@ -10,6 +10,8 @@ use serde_json::{Value, json};
 use std::io::Write;
 
 /// The disturbed start of the quartic sweeps.
+// The field docs are the `--help` text, printed as written: units stay in brackets there.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Args, Debug, Clone)]
 pub struct DisturbArgs {
     /// Strides to run from the disturbed start.

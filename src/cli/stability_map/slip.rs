@@ -12,6 +12,8 @@ use serde_json::{Value, json};
 use std::io::Write;
 
 /// Arguments of `stability-map slip`.
+// The field docs are the `--help` text, printed as written: units stay in brackets there.
+#[allow(rustdoc::broken_intra_doc_links)]
 #[derive(Args, Debug)]
 pub struct SlipMapArgs {
     /// Stiffness grid START:STOP:COUNT [N/m].

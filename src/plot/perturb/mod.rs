@@ -88,7 +88,7 @@ pub(super) fn fractions(
         .collect()
 }
 
-/// Font size for a figure of height `h` [px] with `rows` charts above each other.
+/// Font size for a figure of height `h` (px) with `rows` charts above each other.
 pub(super) fn font_size(h: u32, rows: u32) -> u32 {
     (h / (25 * rows.max(1))).clamp(11, 22)
 }

@@ -38,7 +38,7 @@ pub struct RecoveryFigure {
     pub what: String,
     /// What the experiment found.
     pub report: Report,
-    /// Recovery tolerance on ẋ [m/s] and h [m].
+    /// Recovery tolerance on ẋ (m/s) and h (m).
     pub tol: f64,
 }
 

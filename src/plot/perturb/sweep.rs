@@ -38,9 +38,9 @@ pub struct SweepFigure {
     pub title: String,
     /// Strides simulated after each step.
     pub max_strides: usize,
-    /// Recovery tolerance [m/s and m].
+    /// Recovery tolerance (m/s and m).
     pub tol: f64,
-    /// Bisection resolution [m].
+    /// Bisection resolution (m).
     pub resolution: f64,
     /// Open loop and / or with the controller.
     pub modes: Vec<SweepMode>,
@@ -72,7 +72,7 @@ impl SweepFigure {
 /// Two strokes at a point, in pixels from it.
 type Strokes<C, DB> = ComposedElement<C, DB, PathElement<(i32, i32)>, PathElement<(i32, i32)>>;
 
-/// A "+" (`plus`) or "×" marker of half-size `s` [px] at `at`.
+/// A "+" (`plus`) or "×" marker of half-size `s` (px) at `at`.
 fn mark<C, DB: DrawingBackend>(at: C, plus: bool, s: i32, style: ShapeStyle) -> Strokes<C, DB> {
     let [a, b, p, q] = if plus {
         [(-s, 0), (s, 0), (0, -s), (0, s)]
