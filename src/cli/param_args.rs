@@ -30,6 +30,11 @@ impl ParamArgs {
             &self.param,
             &format!("/{}", config::NODE_NAME),
         )?;
+        // The tool reads the node's parameter files: one addressed to another node applies
+        // nothing, as it would not to the node.
+        for u in set.unmatched_files() {
+            eprintln!("quartic_gait: warning: {u}");
+        }
         config::running_params(&set, &[])
     }
 }

@@ -101,6 +101,9 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
         .map_err(dds_error("node"))?;
     let min_level = startup.log_level;
     let log = Logger::new(&node, min_level);
+    for w in &startup.warnings {
+        log.log(LogLevel::Warn, w);
+    }
 
     let mut factory = TopicFactory {
         node: &mut node,

@@ -16,6 +16,8 @@ pub struct Startup {
     pub config: NodeConfig,
     /// Lowest level logged (rcl's numbers: 10 DEBUG … 50 FATAL).
     pub log_level: u8,
+    /// Warnings to log once the node exists (a parameter file with no block for the node).
+    pub warnings: Vec<String>,
     args: RosArgs,
 }
 
@@ -27,6 +29,7 @@ impl Startup {
             namespace: "/".into(),
             config: NodeConfig::default(),
             log_level: 20,
+            warnings: Vec::new(),
             args: RosArgs::default(),
         }
     }
@@ -102,11 +105,17 @@ pub fn startup(argv: &[String]) -> Result<Startup, NodeError> {
             .map_err(|e| NodeError::Config(format!("{e} ({})", p.origin)))?;
     }
     let log_level = args.log_level.map(log_level_number).unwrap_or(20);
+    let warnings = set
+        .unmatched_files()
+        .iter()
+        .map(|u| u.to_string())
+        .collect();
     Ok(Startup {
         node_name,
         namespace,
         config,
         log_level,
+        warnings,
         args,
     })
 }

@@ -138,6 +138,28 @@ pub fn parse_params_file(
     path: &Path,
     node_fqn: &str,
 ) -> Result<Vec<Parameter>, ParamFileError> {
+    read_params_file(text, path, node_fqn).map(|f| f.params)
+}
+
+/// What a parameter file holds for one node: its parameters (as [`parse_params_file`]) and the
+/// names of every node-name block in it, to tell a file that addresses another node (which
+/// applies nothing, as in rcl) from one that sets nothing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamsFile {
+    /// The parameters of the blocks that match the node.
+    pub params: Vec<Parameter>,
+    /// Every block's node name (with a leading `/`), in file order.
+    pub blocks: Vec<String>,
+    /// Whether any block matched the node.
+    pub matched: bool,
+}
+
+/// Parses a parameter file for the node `node_fqn`; see [`parse_params_file`].
+pub fn read_params_file(
+    text: &str,
+    path: &Path,
+    node_fqn: &str,
+) -> Result<ParamsFile, ParamFileError> {
     let ctx = Ctx { path };
     let docs = parse_documents(text).map_err(|e| ParamFileError::Syntax {
         at: ctx.at(e.pos),
@@ -160,10 +182,13 @@ pub fn parse_params_file(
     }
     let mut out: Vec<Parameter> = Vec::new();
     let mut index: HashMap<String, usize> = HashMap::new();
+    let names: Vec<String> = blocks.iter().map(|b| b.name.clone()).collect();
+    let mut matched = false;
     for block in blocks {
         if !node_name_matches(&block.name, node_fqn) {
             continue;
         }
+        matched = true;
         for p in block.params {
             match index.get(&p.name) {
                 Some(&i) => out[i] = p,
@@ -174,14 +199,23 @@ pub fn parse_params_file(
             }
         }
     }
-    Ok(out)
+    Ok(ParamsFile {
+        params: out,
+        blocks: names,
+        matched,
+    })
 }
 
 /// Reads `path` and calls [`parse_params_file`].
 pub fn load_params_file(path: &Path, node_fqn: &str) -> Result<Vec<Parameter>, ParamFileError> {
+    open_params_file(path, node_fqn).map(|f| f.params)
+}
+
+/// Reads `path` and calls [`read_params_file`].
+pub fn open_params_file(path: &Path, node_fqn: &str) -> Result<ParamsFile, ParamFileError> {
     let text = std::fs::read_to_string(path).map_err(|source| ParamFileError::Io {
         path: path.to_path_buf(),
         source,
     })?;
-    parse_params_file(&text, path, node_fqn)
+    read_params_file(&text, path, node_fqn)
 }

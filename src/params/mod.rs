@@ -27,12 +27,14 @@ mod value;
 mod yaml;
 mod yaml_value;
 
-pub use file::{load_params_file, parse_params_file};
+pub use file::{
+    ParamsFile, load_params_file, open_params_file, parse_params_file, read_params_file,
+};
 pub use file_error::{FileLocation, ParamFileError};
 pub use names::{fully_qualified_name, validate_namespace, validate_node_name};
 pub use node_blocks::{PARAMS_KEY, node_name_matches};
 pub use overrides::{OverrideError, parse_override};
 pub use remap::Remap;
 pub use ros_args::{LogLevel, NodeParam, RosArgs, RosArgsError, apply_remap, parse_ros_args};
-pub use set::ParameterSet;
+pub use set::{ParameterSet, UnmatchedFile};
 pub use value::{Origin, Parameter, ParameterValue};

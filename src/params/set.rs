@@ -3,7 +3,7 @@
 use std::collections::HashMap;
 use std::path::PathBuf;
 
-use super::file::load_params_file;
+use super::file::open_params_file;
 use super::file_error::ParamFileError;
 use super::value::{Origin, Parameter, ParameterValue};
 
@@ -12,6 +12,34 @@ use super::value::{Origin, Parameter, ParameterValue};
 pub struct ParameterSet {
     params: Vec<Parameter>,
     index: HashMap<String, usize>,
+    unmatched: Vec<UnmatchedFile>,
+}
+
+/// A parameter file without a block for the node.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct UnmatchedFile {
+    /// The file.
+    pub path: PathBuf,
+    /// The node's fully qualified name.
+    pub node: String,
+    /// The blocks the file has.
+    pub blocks: Vec<String>,
+}
+
+impl std::fmt::Display for UnmatchedFile {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let blocks = if self.blocks.is_empty() {
+            "none".to_owned()
+        } else {
+            self.blocks.join(", ")
+        };
+        write!(
+            f,
+            "parameter file {} has no block for node {} (its blocks: {blocks}), so none of its values apply; name a block after the node, or /** for every node",
+            self.path.display(),
+            self.node
+        )
+    }
 }
 
 impl ParameterSet {
@@ -36,7 +64,15 @@ impl ParameterSet {
             set.insert(p);
         }
         for path in files {
-            for p in load_params_file(path, node_fqn)? {
+            let file = open_params_file(path, node_fqn)?;
+            if !file.matched {
+                set.unmatched.push(UnmatchedFile {
+                    path: path.clone(),
+                    node: node_fqn.to_owned(),
+                    blocks: file.blocks,
+                });
+            }
+            for p in file.params {
                 set.insert(p);
             }
         }
@@ -48,6 +84,12 @@ impl ParameterSet {
             });
         }
         Ok(set)
+    }
+
+    /// The files that have no block for the node: none of their values apply (rcl's rule), which
+    /// is almost always a misnamed block, so callers warn.
+    pub fn unmatched_files(&self) -> &[UnmatchedFile] {
+        &self.unmatched
     }
 
     /// Sets a parameter, replacing any value of the same name (its position is kept).
@@ -141,5 +183,28 @@ mod tests {
         )
         .unwrap();
         assert_eq!(s.value("mass").and_then(ParameterValue::as_f64), Some(60.0));
+    }
+
+    #[test]
+    fn a_file_for_another_node_is_reported_with_its_blocks() {
+        let dir = std::env::temp_dir().join(format!("qg_unmatched_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let other = dir.join("other.yaml");
+        std::fs::write(&other, "quartic_gait:\n  ros__parameters:\n    mass: 60.0\n/x/y:\n  ros__parameters:\n    mass: 61.0\n").unwrap();
+        let wild = dir.join("wild.yaml");
+        std::fs::write(&wild, "/**:\n  ros__parameters:\n    mass: 62.0\n").unwrap();
+        let s = ParameterSet::from_sources([], &[other.clone(), wild], &[], "/quartic_gait_node")
+            .unwrap();
+        assert_eq!(s.value("mass").and_then(ParameterValue::as_f64), Some(62.0));
+        let u = s.unmatched_files();
+        assert_eq!(u.len(), 1);
+        assert_eq!(u[0].path, other);
+        assert_eq!(u[0].blocks, ["/quartic_gait", "/x/y"]);
+        let text = u[0].to_string();
+        assert!(
+            text.contains("/quartic_gait_node") && text.contains("/quartic_gait, /x/y"),
+            "{text}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
