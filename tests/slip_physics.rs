@@ -6,7 +6,7 @@ use quartic_gait::analysis::slip::{
     ApexReturnMap, NumericalSlipMap, StanceEnd, StepOutcome, fixed_point,
 };
 use quartic_gait::analysis::slip_approx::ApproxSlipMap;
-use quartic_gait::integrate::{self, Advance, DormandPrince853, Tolerance};
+use quartic_gait::integrate::{self, Advance, DenseIntegrator, DormandPrince853, Tolerance};
 use quartic_gait::math::Vector;
 use quartic_gait::model::slip::{SlipParams, SlipTouchdownGuard};
 use quartic_gait::model::{Guard, VectorField};

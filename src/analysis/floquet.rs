@@ -12,7 +12,7 @@ use super::saltation::{SaltationError, flow_to_guard, saltation_matrix, section_
 use crate::integrate::{DormandPrince853, Tolerance};
 use crate::math::{Matrix, Vec2, Vector};
 use crate::model::running::{Ballistic, LegKinematics, RunningParams, Stance};
-use crate::model::{Crossing, Guard, Linearization, VectorField};
+use crate::model::{CrossingDirection, Guard, Linearization, VectorField};
 use crate::sim::SimError;
 use nalgebra::{Matrix2, SMatrix};
 
@@ -160,8 +160,8 @@ impl Guard<5> for ExtLiftoff {
     fn value(&self, _t: f64, x: &Ext) -> f64 {
         self.0 - x[0].hypot(x[2])
     }
-    fn direction(&self) -> Crossing {
-        Crossing::PositiveToNonPositive
+    fn direction(&self) -> CrossingDirection {
+        CrossingDirection::PositiveToNonPositive
     }
 }
 

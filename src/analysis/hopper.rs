@@ -12,10 +12,12 @@
 
 use super::floquet::{Multiplier, REAL_PAIR_TOLERANCE, eigenvalues_2x2};
 use super::saltation::{SaltationError, flow_to_guard, saltation_matrix, section_projection};
-use crate::integrate::{self, Advance, DormandPrince853, IntegrateError, Tolerance};
+use crate::integrate::{
+    self, Advance, DenseIntegrator, DormandPrince853, IntegrateError, Tolerance,
+};
 use crate::math::Matrix;
 use crate::model::two_mass_hopper::{HopperState, TwoMassHopper};
-use crate::model::{Crossing, FnGuard, ModelError, VectorField};
+use crate::model::{CrossingDirection, FnGuard, ModelError, VectorField};
 use nalgebra::{Matrix2, Vector2};
 
 /// Which phase transition an error refers to.
@@ -300,7 +302,7 @@ pub fn flight_jacobian(
     let p = p.validated()?;
     let clock = FnGuard {
         g: move |t: f64, _x: &HopperState| t - duration,
-        direction: Crossing::NegativeToNonNegative,
+        direction: CrossingDirection::NegativeToNonNegative,
     };
     let mut ig = DormandPrince853::<20>::new(HOPPER_TOLERANCE);
     let u0 = Vector2::new(x0[0], x0[2]);

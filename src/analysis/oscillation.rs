@@ -1,6 +1,8 @@
 //! Limit cycles of the one-dimensional oscillators, eqs. (2)–(3), found on the section of maxima.
 
-use crate::integrate::{self, Advance, DormandPrince54, IntegrateError, Tolerance};
+use crate::integrate::{
+    self, Advance, DenseIntegrator, DormandPrince54, IntegrateError, Tolerance,
+};
 use crate::math::Vector;
 use crate::model::Guard;
 use crate::model::oscillator::{MaximumGuard, MinimumGuard, QuarticOscillator};

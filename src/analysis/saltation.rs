@@ -14,7 +14,7 @@
 use crate::integrate::{self, Advance, DenseIntegrator, IntegrateError};
 use crate::math::{Matrix, Vector};
 pub use crate::model::Linearization;
-use crate::model::{Crossing, Guard, VectorField};
+use crate::model::{CrossingDirection, Guard, VectorField};
 use nalgebra::{SMatrix, SVector};
 
 /// Failures of the stability analysis.
@@ -129,7 +129,7 @@ impl<G: Guard<N>, const N: usize, const M: usize> Guard<M> for OnState<'_, G, N>
     fn value(&self, t: f64, z: &Vector<M>) -> f64 {
         self.0.value(t, &Vector::<N>::from_fn(|i, _| z[i]))
     }
-    fn direction(&self) -> Crossing {
+    fn direction(&self) -> CrossingDirection {
         self.0.direction()
     }
 }
@@ -202,7 +202,7 @@ mod tests {
         let e = 0.8;
         let ground = crate::model::FnGuard {
             g: |_t: f64, x: &Vector<2>| x[0],
-            direction: Crossing::PositiveToNonPositive,
+            direction: CrossingDirection::PositiveToNonPositive,
         };
         // Flow from (y0, v0) to the ground, bounce, and stop at t = 1.2 s.
         let run = |x0: &Vector<2>| -> Result<(Vector<2>, Matrix<2>), SaltationError> {

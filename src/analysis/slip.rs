@@ -13,7 +13,9 @@
 //! with a negative horizontal or vertical velocity (Fig. 5, interruption (i)).
 
 use crate::analysis::slip_approx::{ApproxSlipMap, ApproxStance};
-use crate::integrate::{self, Advance, DormandPrince853, IntegrateError, Tolerance};
+use crate::integrate::{
+    self, Advance, DenseIntegrator, DormandPrince853, IntegrateError, Tolerance,
+};
 use crate::math::Vector;
 use crate::model::slip::{
     Polar, SlipGroundGuard, SlipLiftoffGuard, SlipMaxCompressionGuard, SlipParams, SlipStance,

@@ -13,6 +13,9 @@
 //! output) against DOPRI5's 6, but at tight tolerances it takes several times fewer steps, and
 //! the event scan in [`advance`](super::advance) (guards and interpolation) scales with steps.
 //!
+//! One concept, the method, in one file (over 400 lines because its step and its dense output
+//! are written out stage by stage); its coefficients are in `dop853_tableau.rs`.
+//!
 //! # References
 //! - J. R. Dormand, P. J. Prince, "A family of embedded Runge–Kutta formulae",
 //!   J. Comp. Appl. Math. 6 (1980) 19–26; P. J. Prince, J. R. Dormand, "High order embedded
@@ -21,178 +24,20 @@
 //!   Springer (1993): §II.5 (the 8(7) pair), §II.6 (its dense output), §II.10 (the 8(5,3)
 //!   error estimator of DOP853), §II.4 (starting step).
 //! - E. Hairer, G. Wanner, `dop853.f`, version of April 25, 1996 (corrections March 4, 2002),
-//!   <https://www.unige.ch/~hairer/software.html>: the coefficients below (`DP86CO`), the
-//!   controller (safety 0.9, 1/3 ≤ h_new/h ≤ 6) and the dense-output formula (`CONTD8`).
+//!   <https://www.unige.ch/~hairer/software.html>: the coefficients (`DP86CO`, in
+//!   `dop853_tableau.rs`), the controller (safety 0.9, 1/3 ≤ h_new/h ≤ 6) and the dense-output
+//!   formula (`CONTD8`).
 
-// The coefficients are quoted with the 30 digits of their published definition.
-#![allow(clippy::excessive_precision)]
-
-use super::{IntegrateError, Stats, Tolerance, hermite, rms};
+use super::dense::hermite;
+use super::dop853_tableau::*;
+use super::step_control::{MAX_REJECTIONS, MIN_STEP_FACTOR, rms};
+use super::{DenseIntegrator, IntegrateError, Stats, Tolerance};
 use crate::math::{Vector, add_scaled_when};
 use crate::model::VectorField;
 
-// Nodes c_i, weights b_i of the 8th-order solution, the 3rd-order weights b̂ (BHH, on stages
-// 1, 9, 12), the 5th-order error weights (ER), the stage matrix a_ij (a_i2, a_i3 = 0 for i ≥ 4
-// except as listed), the three dense-output stages 14–16 and the dense-output weights D4–D7
-// (dop853.f, `DP86CO`).
-const C2: f64 = 0.526001519587677318785587544488e-01;
-const C3: f64 = 0.789002279381515978178381316732e-01;
-const C4: f64 = 0.118350341907227396726757197510e+00;
-const C5: f64 = 0.281649658092772603273242802490e+00;
-const C6: f64 = 0.333333333333333333333333333333e+00;
-const C7: f64 = 0.25;
-const C8: f64 = 0.307692307692307692307692307692e+00;
-const C9: f64 = 0.651282051282051282051282051282e+00;
-const C10: f64 = 0.6;
-const C11: f64 = 0.857142857142857142857142857142e+00;
-const C14: f64 = 0.1;
-const C15: f64 = 0.2;
-const C16: f64 = 0.777777777777777777777777777778e+00;
-const B1: f64 = 5.42937341165687622380535766363e-2;
-const B6: f64 = 4.45031289275240888144113950566e0;
-const B7: f64 = 1.89151789931450038304281599044e0;
-const B8: f64 = -5.8012039600105847814672114227e0;
-const B9: f64 = 3.1116436695781989440891606237e-1;
-const B10: f64 = -1.52160949662516078556178806805e-1;
-const B11: f64 = 2.01365400804030348374776537501e-1;
-const B12: f64 = 4.47106157277725905176885569043e-2;
-const BHH1: f64 = 0.244094488188976377952755905512e+00;
-const BHH2: f64 = 0.733846688281611857341361741547e+00;
-const BHH3: f64 = 0.220588235294117647058823529412e-01;
-const ER1: f64 = 0.1312004499419488073250102996e-01;
-const ER6: f64 = -0.1225156446376204440720569753e+01;
-const ER7: f64 = -0.4957589496572501915214079952e+00;
-const ER8: f64 = 0.1664377182454986536961530415e+01;
-const ER9: f64 = -0.3503288487499736816886487290e+00;
-const ER10: f64 = 0.3341791187130174790297318841e+00;
-const ER11: f64 = 0.8192320648511571246570742613e-01;
-const ER12: f64 = -0.2235530786388629525884427845e-01;
-const A21: f64 = 5.26001519587677318785587544488e-2;
-const A31: f64 = 1.97250569845378994544595329183e-2;
-const A32: f64 = 5.91751709536136983633785987549e-2;
-const A41: f64 = 2.95875854768068491816892993775e-2;
-const A43: f64 = 8.87627564304205475450678981324e-2;
-const A51: f64 = 2.41365134159266685502369798665e-1;
-const A53: f64 = -8.84549479328286085344864962717e-1;
-const A54: f64 = 9.24834003261792003115737966543e-1;
-const A61: f64 = 3.7037037037037037037037037037e-2;
-const A64: f64 = 1.70828608729473871279604482173e-1;
-const A65: f64 = 1.25467687566822425016691814123e-1;
-const A71: f64 = 3.7109375e-2;
-const A74: f64 = 1.70252211019544039314978060272e-1;
-const A75: f64 = 6.02165389804559606850219397283e-2;
-const A76: f64 = -1.7578125e-2;
-const A81: f64 = 3.70920001185047927108779319836e-2;
-const A84: f64 = 1.70383925712239993810214054705e-1;
-const A85: f64 = 1.07262030446373284651809199168e-1;
-const A86: f64 = -1.53194377486244017527936158236e-2;
-const A87: f64 = 8.27378916381402288758473766002e-3;
-const A91: f64 = 6.24110958716075717114429577812e-1;
-const A94: f64 = -3.36089262944694129406857109825e0;
-const A95: f64 = -8.68219346841726006818189891453e-1;
-const A96: f64 = 2.75920996994467083049415600797e1;
-const A97: f64 = 2.01540675504778934086186788979e1;
-const A98: f64 = -4.34898841810699588477366255144e1;
-const A101: f64 = 4.77662536438264365890433908527e-1;
-const A104: f64 = -2.48811461997166764192642586468e0;
-const A105: f64 = -5.90290826836842996371446475743e-1;
-const A106: f64 = 2.12300514481811942347288949897e1;
-const A107: f64 = 1.52792336328824235832596922938e1;
-const A108: f64 = -3.32882109689848629194453265587e1;
-const A109: f64 = -2.03312017085086261358222928593e-2;
-const A111: f64 = -9.3714243008598732571704021658e-1;
-const A114: f64 = 5.18637242884406370830023853209e0;
-const A115: f64 = 1.09143734899672957818500254654e0;
-const A116: f64 = -8.14978701074692612513997267357e0;
-const A117: f64 = -1.85200656599969598641566180701e1;
-const A118: f64 = 2.27394870993505042818970056734e1;
-const A119: f64 = 2.49360555267965238987089396762e0;
-const A1110: f64 = -3.0467644718982195003823669022e0;
-const A121: f64 = 2.27331014751653820792359768449e0;
-const A124: f64 = -1.05344954667372501984066689879e1;
-const A125: f64 = -2.00087205822486249909675718444e0;
-const A126: f64 = -1.79589318631187989172765950534e1;
-const A127: f64 = 2.79488845294199600508499808837e1;
-const A128: f64 = -2.85899827713502369474065508674e0;
-const A129: f64 = -8.87285693353062954433549289258e0;
-const A1210: f64 = 1.23605671757943030647266201528e1;
-const A1211: f64 = 6.43392746015763530355970484046e-1;
-const A141: f64 = 5.61675022830479523392909219681e-2;
-const A147: f64 = 2.53500210216624811088794765333e-1;
-const A148: f64 = -2.46239037470802489917441475441e-1;
-const A149: f64 = -1.24191423263816360469010140626e-1;
-const A1410: f64 = 1.5329179827876569731206322685e-1;
-const A1411: f64 = 8.20105229563468988491666602057e-3;
-const A1412: f64 = 7.56789766054569976138603589584e-3;
-const A1413: f64 = -8.298e-3;
-const A151: f64 = 3.18346481635021405060768473261e-2;
-const A156: f64 = 2.83009096723667755288322961402e-2;
-const A157: f64 = 5.35419883074385676223797384372e-2;
-const A158: f64 = -5.49237485713909884646569340306e-2;
-const A1511: f64 = -1.08347328697249322858509316994e-4;
-const A1512: f64 = 3.82571090835658412954920192323e-4;
-const A1513: f64 = -3.40465008687404560802977114492e-4;
-const A1514: f64 = 1.41312443674632500278074618366e-1;
-const A161: f64 = -4.28896301583791923408573538692e-1;
-const A166: f64 = -4.69762141536116384314449447206e0;
-const A167: f64 = 7.68342119606259904184240953878e0;
-const A168: f64 = 4.06898981839711007970213554331e0;
-const A169: f64 = 3.56727187455281109270669543021e-1;
-const A1613: f64 = -1.39902416515901462129418009734e-3;
-const A1614: f64 = 2.9475147891527723389556272149e0;
-const A1615: f64 = -9.15095847217987001081870187138e0;
-const D41: f64 = -0.84289382761090128651353491142e+01;
-const D46: f64 = 0.56671495351937776962531783590e+00;
-const D47: f64 = -0.30689499459498916912797304727e+01;
-const D48: f64 = 0.23846676565120698287728149680e+01;
-const D49: f64 = 0.21170345824450282767155149946e+01;
-const D410: f64 = -0.87139158377797299206789907490e+00;
-const D411: f64 = 0.22404374302607882758541771650e+01;
-const D412: f64 = 0.63157877876946881815570249290e+00;
-const D413: f64 = -0.88990336451333310820698117400e-01;
-const D414: f64 = 0.18148505520854727256656404962e+02;
-const D415: f64 = -0.91946323924783554000451984436e+01;
-const D416: f64 = -0.44360363875948939664310572000e+01;
-const D51: f64 = 0.10427508642579134603413151009e+02;
-const D56: f64 = 0.24228349177525818288430175319e+03;
-const D57: f64 = 0.16520045171727028198505394887e+03;
-const D58: f64 = -0.37454675472269020279518312152e+03;
-const D59: f64 = -0.22113666853125306036270938578e+02;
-const D510: f64 = 0.77334326684722638389603898808e+01;
-const D511: f64 = -0.30674084731089398182061213626e+02;
-const D512: f64 = -0.93321305264302278729567221706e+01;
-const D513: f64 = 0.15697238121770843886131091075e+02;
-const D514: f64 = -0.31139403219565177677282850411e+02;
-const D515: f64 = -0.93529243588444783865713862664e+01;
-const D516: f64 = 0.35816841486394083752465898540e+02;
-const D61: f64 = 0.19985053242002433820987653617e+02;
-const D66: f64 = -0.38703730874935176555105901742e+03;
-const D67: f64 = -0.18917813819516756882830838328e+03;
-const D68: f64 = 0.52780815920542364900561016686e+03;
-const D69: f64 = -0.11573902539959630126141871134e+02;
-const D610: f64 = 0.68812326946963000169666922661e+01;
-const D611: f64 = -0.10006050966910838403183860980e+01;
-const D612: f64 = 0.77771377980534432092869265740e+00;
-const D613: f64 = -0.27782057523535084065932004339e+01;
-const D614: f64 = -0.60196695231264120758267380846e+02;
-const D615: f64 = 0.84320405506677161018159903784e+02;
-const D616: f64 = 0.11992291136182789328035130030e+02;
-const D71: f64 = -0.25693933462703749003312586129e+02;
-const D76: f64 = -0.15418974869023643374053993627e+03;
-const D77: f64 = -0.23152937917604549567536039109e+03;
-const D78: f64 = 0.35763911791061412378285349910e+03;
-const D79: f64 = 0.93405324183624310003907691704e+02;
-const D710: f64 = -0.37458323136451633156875139351e+02;
-const D711: f64 = 0.10409964950896230045147246184e+03;
-const D712: f64 = 0.29840293426660503123344363579e+02;
-const D713: f64 = -0.43533456590011143754432175058e+02;
-const D714: f64 = 0.96324553959188282948394950600e+02;
-const D715: f64 = -0.39177261675615439165231486172e+02;
-const D716: f64 = -0.14972683625798562581422125276e+03;
-
 /// Safety factor of the step-size prediction. Hairer's 0.9 with the exact e^(−1/8); with
 /// [`inv_eighth_root`] 0.87 took the fewest evaluations over seven gaits (marathon at four
-/// starts and ε values, Table I at ε = 1, 5, 25; 200 strides each): 1.3 % fewer than before.
+/// starts and ε values, Table I at ε = 1, 5, 25; 200 strides each).
 const SAFE: f64 = 0.87;
 /// Lower bound of h_new/h (Hairer's FAC1).
 const MIN_GROWTH: f64 = 0.333;
@@ -202,10 +47,6 @@ const MAX_GROWTH: f64 = 6.0;
 const DROP: f64 = 0.7;
 /// Largest h_new/h right after such a drop.
 const DROP_GROWTH: f64 = 1.1;
-/// Smallest step relative to t before the integrator gives up (as for DOPRI5).
-const MIN_STEP_FACTOR: f64 = 1e3 * f64::EPSILON;
-/// Rejections of one step before giving up.
-const MAX_REJECTIONS: usize = 60;
 
 /// e^(−1/8) for e = p/√q (the controller's exponent), without a square root or division: the
 /// bits of a positive float, less those of 1.0, are 2⁵²·log₂ of it to within 0.09·2⁵², so the
@@ -299,28 +140,6 @@ impl<const N: usize> DormandPrince853<N> {
     pub fn set_max_step(&mut self, h_max: f64) {
         self.h_max = h_max;
     }
-
-    /// Starts (or restarts after a reset) at (t0, x0); keeps the last proposed step size if any,
-    /// else chooses one by Hairer's starting-step heuristic (§II.4, `HINIT` with order 8).
-    pub fn init<S: VectorField<N>>(&mut self, sys: &S, t0: f64, x0: Vector<N>) {
-        self.t = t0;
-        self.t_prev = t0;
-        self.x = x0;
-        self.f = sys.rhs(t0, &x0);
-        self.stats.evaluations += 1;
-        self.h_dense = 0.0;
-        self.t_next = t0;
-        self.x_next = x0;
-        self.cont = [Vector::zeros(); 8];
-        self.cont[0] = x0;
-        self.dense_ready = true;
-        self.first_step = 0.0;
-        self.err_old = 0.0;
-        if !(self.h > 0.0 && self.h.is_finite()) {
-            self.h = self.initial_step(sys);
-        }
-    }
-
     fn initial_step<S: VectorField<N>>(&mut self, sys: &S) -> f64 {
         let sk = self.x.map(|v| self.tol.atol + self.tol.rtol * v.abs());
         let d0 = rms(&self.x, &sk);
@@ -344,34 +163,37 @@ impl<const N: usize> DormandPrince853<N> {
         (100.0 * h0).min(h1).min(self.h_max)
     }
 
-    /// Current time.
-    pub fn t(&self) -> f64 {
-        self.t
-    }
-    /// Start of the last step (the dense output covers `[t_prev, t]`).
-    pub fn t_prev(&self) -> f64 {
-        self.t_prev
-    }
-    /// Current state.
-    pub fn x(&self) -> &Vector<N> {
-        &self.x
-    }
     /// f(t, x) at the current state.
     pub fn dxdt(&self) -> &Vector<N> {
         &self.f
     }
-    /// The interval `[t_prev, t_prev + h]` covered by the last accepted step's dense output.
-    pub fn last_step(&self) -> (f64, f64) {
-        (self.t_prev, self.t_prev + self.h_dense)
-    }
-    /// Work counters.
-    pub fn stats(&self) -> Stats {
-        self.stats
+}
+
+impl<const N: usize> DenseIntegrator<N> for DormandPrince853<N> {
+    /// Starts (or restarts after a reset) at (t0, x0); keeps the last proposed step size if any,
+    /// else chooses one by Hairer's starting-step heuristic (§II.4, `HINIT` with order 8).
+    fn init<S: VectorField<N>>(&mut self, sys: &S, t0: f64, x0: Vector<N>) {
+        self.t = t0;
+        self.t_prev = t0;
+        self.x = x0;
+        self.f = sys.rhs(t0, &x0);
+        self.stats.evaluations += 1;
+        self.h_dense = 0.0;
+        self.t_next = t0;
+        self.x_next = x0;
+        self.cont = [Vector::zeros(); 8];
+        self.cont[0] = x0;
+        self.dense_ready = true;
+        self.first_step = 0.0;
+        self.err_old = 0.0;
+        if !(self.h > 0.0 && self.h.is_finite()) {
+            self.h = self.initial_step(sys);
+        }
     }
 
     /// Takes one accepted step, ending no later than `t_end` (exactly at `t_end` if it is
     /// reached). On error the state is unchanged.
-    pub fn step<S: VectorField<N>>(&mut self, sys: &S, t_end: f64) -> Result<(), IntegrateError> {
+    fn step<S: VectorField<N>>(&mut self, sys: &S, t_end: f64) -> Result<(), IntegrateError> {
         let remaining = t_end - self.t;
         if remaining <= 0.0 {
             return Err(IntegrateError::NoProgress { t: self.t, t_end });
@@ -566,10 +388,25 @@ impl<const N: usize> DormandPrince853<N> {
         Err(IntegrateError::StepSizeTooSmall { t: self.t, h })
     }
 
+    /// Current time.
+    fn t(&self) -> f64 {
+        self.t
+    }
+
+    /// Start of the last step (the dense output covers `[t_prev, t]`).
+    fn t_prev(&self) -> f64 {
+        self.t_prev
+    }
+
+    /// Current state.
+    fn x(&self) -> &Vector<N> {
+        &self.x
+    }
+
     /// Builds the 7th-order dense output of the last accepted step (Hairer's `CONTD8`): three
     /// more stages (14–16) and the coefficients `cont`. [`step`](Self::step) leaves this undone,
     /// since most steps need no interpolation; call it before [`interpolate`](Self::interpolate).
-    pub fn prepare_dense<S: VectorField<N>>(&mut self, sys: &S) {
+    fn prepare_dense<S: VectorField<N>>(&mut self, sys: &S) {
         if self.dense_ready {
             return;
         }
@@ -681,7 +518,7 @@ impl<const N: usize> DormandPrince853<N> {
     /// continuous, exact at both ends), also after [`rewind_to`](Self::rewind_to).
     ///
     /// Needs [`prepare_dense`](Self::prepare_dense) after the step (checked in debug builds).
-    pub fn interpolate(&self, t: f64) -> Vector<N> {
+    fn interpolate(&self, t: f64) -> Vector<N> {
         let h = self.h_dense;
         if h == 0.0 || t == self.t_prev {
             return self.cont[0];
@@ -702,7 +539,7 @@ impl<const N: usize> DormandPrince853<N> {
 
     /// The cubic Hermite interpolant of the last step through its end states and slopes (the
     /// first stage and the FSAL evaluation): 3rd order, exact at both ends, no extra evaluation.
-    pub fn hermite(&self, t: f64) -> Vector<N> {
+    fn hermite(&self, t: f64) -> Vector<N> {
         let h = self.h_dense;
         if h == 0.0 || t == self.t_prev {
             return self.cont[0];
@@ -721,15 +558,23 @@ impl<const N: usize> DormandPrince853<N> {
     /// Moves the current point back to `t` in the last step's interval (after an event), taking
     /// the state from the dense output (prepared first); the caller re-`init`s with the (reset)
     /// state.
-    pub fn rewind_to(&mut self, t: f64) -> Vector<N> {
+    fn rewind_to(&mut self, t: f64) -> Vector<N> {
         let x = self.interpolate(t);
         self.t = t;
         self.x = x;
         x
     }
-}
 
-super::forward_dense_integrator!(DormandPrince853);
+    /// The interval `[t_prev, t_prev + h]` covered by the last accepted step's dense output.
+    fn last_step(&self) -> (f64, f64) {
+        (self.t_prev, self.t_prev + self.h_dense)
+    }
+
+    /// Work counters.
+    fn stats(&self) -> Stats {
+        self.stats
+    }
+}
 
 #[cfg(test)]
 mod tests {

@@ -10,7 +10,8 @@
 //! - E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I*, 2nd ed.,
 //!   §II.4 (step-size control, starting step) and §II.6 (dense output of DOPRI5).
 
-use super::{IntegrateError, rms};
+use super::step_control::{MAX_REJECTIONS, MIN_STEP_FACTOR, rms};
+use super::{DenseIntegrator, IntegrateError, Stats, Tolerance};
 use crate::math::Vector;
 use crate::model::VectorField;
 
@@ -54,42 +55,6 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
-/// Error tolerances: a step is accepted when ‖err_i / (atol + rtol·max(|x_i|, |x̂_i|))‖_rms ≤ 1.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Tolerance {
-    /// Relative tolerance.
-    pub rtol: f64,
-    /// Absolute tolerance (in the state's units).
-    pub atol: f64,
-}
-
-impl Tolerance {
-    /// The default used by the tests and the node: rtol = 1e-11, atol = 1e-12. With DOP853 this keeps the
-    /// event times within 1e-9 s and the adaptive and real-time trajectories within 1e-8 m
-    /// after 100 strides (see `tests/realtime_mode.rs`).
-    pub const DEFAULT: Tolerance = Tolerance {
-        rtol: 1e-11,
-        atol: 1e-12,
-    };
-}
-
-impl Default for Tolerance {
-    fn default() -> Self {
-        Self::DEFAULT
-    }
-}
-
-/// Work counters.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Stats {
-    /// Accepted steps.
-    pub accepted: u64,
-    /// Rejected steps.
-    pub rejected: u64,
-    /// Vector-field evaluations.
-    pub evaluations: u64,
-}
-
 /// Dormand–Prince 5(4) integrator state for a system of dimension `N`.
 ///
 /// After a successful [`step`](Self::step) the solution is at [`t`](Self::t) and the dense
@@ -114,11 +79,6 @@ pub struct DormandPrince54<const N: usize> {
     r5: Vector<N>,
     stats: Stats,
 }
-
-/// Smallest step relative to t before the integrator gives up.
-const MIN_STEP_FACTOR: f64 = 1e3 * f64::EPSILON;
-/// Rejections of one step before giving up.
-const MAX_REJECTIONS: usize = 60;
 
 impl<const N: usize> DormandPrince54<N> {
     /// A new integrator; call [`init`](Self::init) before stepping.
@@ -156,26 +116,6 @@ impl<const N: usize> DormandPrince54<N> {
     pub fn set_max_step(&mut self, h_max: f64) {
         self.h_max = h_max;
     }
-
-    /// Starts (or restarts after a reset) at (t0, x0); keeps the last proposed step size if any,
-    /// else chooses one by Hairer's starting-step heuristic (§II.4).
-    pub fn init<S: VectorField<N>>(&mut self, sys: &S, t0: f64, x0: Vector<N>) {
-        self.t = t0;
-        self.t_prev = t0;
-        self.x = x0;
-        self.f = sys.rhs(t0, &x0);
-        self.stats.evaluations += 1;
-        self.h_dense = 0.0;
-        self.r1 = x0;
-        self.r2 = Vector::zeros();
-        self.r3 = Vector::zeros();
-        self.r4 = Vector::zeros();
-        self.r5 = Vector::zeros();
-        if !(self.h > 0.0 && self.h.is_finite()) {
-            self.h = self.initial_step(sys);
-        }
-    }
-
     fn initial_step<S: VectorField<N>>(&mut self, sys: &S) -> f64 {
         let sk = self.x.map(|v| self.tol.atol + self.tol.rtol * v.abs());
         let d0 = rms(&self.x, &sk);
@@ -198,34 +138,35 @@ impl<const N: usize> DormandPrince54<N> {
         (100.0 * h0).min(h1).min(self.h_max)
     }
 
-    /// Current time.
-    pub fn t(&self) -> f64 {
-        self.t
-    }
-    /// Start of the last step (the dense output covers `[t_prev, t]`).
-    pub fn t_prev(&self) -> f64 {
-        self.t_prev
-    }
-    /// Current state.
-    pub fn x(&self) -> &Vector<N> {
-        &self.x
-    }
     /// f(t, x) at the current state.
     pub fn dxdt(&self) -> &Vector<N> {
         &self.f
     }
-    /// The interval `[t_prev, t_prev + h]` covered by the last accepted step's dense output.
-    pub fn last_step(&self) -> (f64, f64) {
-        (self.t_prev, self.t_prev + self.h_dense)
-    }
-    /// Work counters.
-    pub fn stats(&self) -> Stats {
-        self.stats
+}
+
+impl<const N: usize> DenseIntegrator<N> for DormandPrince54<N> {
+    /// Starts (or restarts after a reset) at (t0, x0); keeps the last proposed step size if any,
+    /// else chooses one by Hairer's starting-step heuristic (§II.4).
+    fn init<S: VectorField<N>>(&mut self, sys: &S, t0: f64, x0: Vector<N>) {
+        self.t = t0;
+        self.t_prev = t0;
+        self.x = x0;
+        self.f = sys.rhs(t0, &x0);
+        self.stats.evaluations += 1;
+        self.h_dense = 0.0;
+        self.r1 = x0;
+        self.r2 = Vector::zeros();
+        self.r3 = Vector::zeros();
+        self.r4 = Vector::zeros();
+        self.r5 = Vector::zeros();
+        if !(self.h > 0.0 && self.h.is_finite()) {
+            self.h = self.initial_step(sys);
+        }
     }
 
     /// Takes one accepted step, ending no later than `t_end` (exactly at `t_end` if it is
     /// reached). On error the state is unchanged.
-    pub fn step<S: VectorField<N>>(&mut self, sys: &S, t_end: f64) -> Result<(), IntegrateError> {
+    fn step<S: VectorField<N>>(&mut self, sys: &S, t_end: f64) -> Result<(), IntegrateError> {
         let remaining = t_end - self.t;
         if remaining <= 0.0 {
             return Err(IntegrateError::NoProgress { t: self.t, t_end });
@@ -299,9 +240,27 @@ impl<const N: usize> DormandPrince54<N> {
         Err(IntegrateError::StepSizeTooSmall { t: self.t, h })
     }
 
+    /// Current time.
+    fn t(&self) -> f64 {
+        self.t
+    }
+
+    /// Start of the last step (the dense output covers `[t_prev, t]`).
+    fn t_prev(&self) -> f64 {
+        self.t_prev
+    }
+
+    /// Current state.
+    fn x(&self) -> &Vector<N> {
+        &self.x
+    }
+
+    /// The dense output is built by every step: nothing to do.
+    fn prepare_dense<S: VectorField<N>>(&mut self, _sys: &S) {}
+
     /// Dense output at `t` in the last accepted step `[t_prev, t_prev + h]` (4th order,
     /// continuous), also after [`rewind_to`](Self::rewind_to).
-    pub fn interpolate(&self, t: f64) -> Vector<N> {
+    fn interpolate(&self, t: f64) -> Vector<N> {
         let h = self.h_dense;
         if h == 0.0 {
             return self.r1;
@@ -311,22 +270,27 @@ impl<const N: usize> DormandPrince54<N> {
         self.r1 + (self.r2 + (self.r3 + (self.r4 + self.r5 * th1) * th) * th1) * th
     }
 
+    /// DOPRI5's dense output needs no extra evaluation: it serves as the cheap interpolant too.
+    fn hermite(&self, t: f64) -> Vector<N> {
+        self.interpolate(t)
+    }
+
     /// Moves the current point back to `t` in the last step's interval (after an event), taking
     /// the state from the dense output; the caller re-`init`s with the (reset) state.
-    pub fn rewind_to(&mut self, t: f64) -> Vector<N> {
+    fn rewind_to(&mut self, t: f64) -> Vector<N> {
         let x = self.interpolate(t);
         self.t = t;
         self.x = x;
         x
     }
 
-    /// The dense output is built by every step: nothing to do.
-    pub fn prepare_dense<S: VectorField<N>>(&mut self, _sys: &S) {}
+    /// The interval `[t_prev, t_prev + h]` covered by the last accepted step's dense output.
+    fn last_step(&self) -> (f64, f64) {
+        (self.t_prev, self.t_prev + self.h_dense)
+    }
 
-    /// DOPRI5's dense output needs no extra evaluation: it serves as the cheap interpolant too.
-    pub fn hermite(&self, t: f64) -> Vector<N> {
-        self.interpolate(t)
+    /// Work counters.
+    fn stats(&self) -> Stats {
+        self.stats
     }
 }
-
-super::forward_dense_integrator!(DormandPrince54);

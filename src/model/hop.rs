@@ -2,7 +2,7 @@
 //! during stance (x ≥ 0, x the leg compression), free fall during flight (x < 0).
 //! State (x, ẋ); x grows downward, so gravity is +ω²α = +g.
 
-use super::{Crossing, Guard, ModelError, VectorField, check};
+use super::{CrossingDirection, Guard, ModelError, VectorField, check};
 use crate::math::Vector;
 use crate::model::oscillator::quartic_energy;
 
@@ -79,8 +79,8 @@ impl Guard<2> for HopLiftoff {
     fn value(&self, _t: f64, x: &Vector<2>) -> f64 {
         x[0]
     }
-    fn direction(&self) -> Crossing {
-        Crossing::PositiveToNonPositive
+    fn direction(&self) -> CrossingDirection {
+        CrossingDirection::PositiveToNonPositive
     }
 }
 
@@ -92,7 +92,7 @@ impl Guard<2> for HopTouchdown {
     fn value(&self, _t: f64, x: &Vector<2>) -> f64 {
         x[0]
     }
-    fn direction(&self) -> Crossing {
-        Crossing::NegativeToNonNegative
+    fn direction(&self) -> CrossingDirection {
+        CrossingDirection::NegativeToNonNegative
     }
 }

@@ -37,7 +37,7 @@ pub trait Linearization<const N: usize>: VectorField<N> {
 
 /// The direction in which a guard fires (Drake's `WitnessFunctionDirection`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Crossing {
+pub enum CrossingDirection {
     /// From g > 0 to g ≤ 0.
     PositiveToNonPositive,
     /// From g < 0 to g ≥ 0.
@@ -46,13 +46,15 @@ pub enum Crossing {
     Either,
 }
 
-impl Crossing {
+impl CrossingDirection {
     /// Whether the pair of values (at the start, at the end of an interval) is a crossing.
     pub fn fires(self, before: f64, after: f64) -> bool {
         match self {
-            Crossing::PositiveToNonPositive => before > 0.0 && after <= 0.0,
-            Crossing::NegativeToNonNegative => before < 0.0 && after >= 0.0,
-            Crossing::Either => (before > 0.0 && after <= 0.0) || (before < 0.0 && after >= 0.0),
+            CrossingDirection::PositiveToNonPositive => before > 0.0 && after <= 0.0,
+            CrossingDirection::NegativeToNonNegative => before < 0.0 && after >= 0.0,
+            CrossingDirection::Either => {
+                (before > 0.0 && after <= 0.0) || (before < 0.0 && after >= 0.0)
+            }
         }
     }
 }
@@ -62,7 +64,7 @@ pub trait Guard<const N: usize> {
     /// The signed guard value g(t, x); its zero is the event surface.
     fn value(&self, t: f64, x: &Vector<N>) -> f64;
     /// The crossing direction that triggers the event.
-    fn direction(&self) -> Crossing;
+    fn direction(&self) -> CrossingDirection;
 }
 
 /// A guard made of a function and a direction.
@@ -71,14 +73,14 @@ pub struct FnGuard<F> {
     /// The guard value g(t, x).
     pub g: F,
     /// The triggering direction.
-    pub direction: Crossing,
+    pub direction: CrossingDirection,
 }
 
 impl<const N: usize, F: Fn(f64, &Vector<N>) -> f64> Guard<N> for FnGuard<F> {
     fn value(&self, t: f64, x: &Vector<N>) -> f64 {
         (self.g)(t, x)
     }
-    fn direction(&self) -> Crossing {
+    fn direction(&self) -> CrossingDirection {
         self.direction
     }
 }

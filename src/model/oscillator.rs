@@ -1,7 +1,7 @@
 //! The quartic oscillator, eq. (2), and the accelerated quartic oscillator, eq. (3), in the
 //! dimensionless time τ. State (x, x̊).
 
-use super::{Crossing, Guard, ModelError, VectorField, check};
+use super::{CrossingDirection, Guard, ModelError, VectorField, check};
 use crate::math::Vector;
 
 /// The quartic energy function h(x) = ε(x⁴/δ² − x²) (Fig. 1).
@@ -57,8 +57,8 @@ impl Guard<2> for MaximumGuard {
     fn value(&self, _t: f64, x: &Vector<2>) -> f64 {
         x[1]
     }
-    fn direction(&self) -> Crossing {
-        Crossing::PositiveToNonPositive
+    fn direction(&self) -> CrossingDirection {
+        CrossingDirection::PositiveToNonPositive
     }
 }
 
@@ -70,7 +70,7 @@ impl Guard<2> for MinimumGuard {
     fn value(&self, _t: f64, x: &Vector<2>) -> f64 {
         x[1]
     }
-    fn direction(&self) -> Crossing {
-        Crossing::NegativeToNonNegative
+    fn direction(&self) -> CrossingDirection {
+        CrossingDirection::NegativeToNonNegative
     }
 }

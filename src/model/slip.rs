@@ -13,7 +13,7 @@
 //! Pure code: no integration (see [`crate::analysis::slip`]), no allocation, no I/O.
 
 use crate::math::{Vec2, Vector};
-use crate::model::{Crossing, Guard, ModelError, VectorField, check};
+use crate::model::{CrossingDirection, Guard, ModelError, VectorField, check};
 
 /// Validated parameters of the SLIP (Fig. 1; the paper's human: m = 80 kg, ℓ0 = 1 m, g = 9.81).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -282,8 +282,8 @@ impl Guard<4> for SlipLiftoffGuard<'_> {
     fn value(&self, _t: f64, x: &Vector<4>) -> f64 {
         self.0.compression(x)
     }
-    fn direction(&self) -> Crossing {
-        Crossing::PositiveToNonPositive
+    fn direction(&self) -> CrossingDirection {
+        CrossingDirection::PositiveToNonPositive
     }
 }
 
@@ -295,8 +295,8 @@ impl Guard<4> for SlipMaxCompressionGuard {
     fn value(&self, _t: f64, x: &Vector<4>) -> f64 {
         x[0] * x[1] + x[2] * x[3]
     }
-    fn direction(&self) -> Crossing {
-        Crossing::NegativeToNonNegative
+    fn direction(&self) -> CrossingDirection {
+        CrossingDirection::NegativeToNonNegative
     }
 }
 
@@ -308,8 +308,8 @@ impl Guard<4> for SlipGroundGuard {
     fn value(&self, _t: f64, x: &Vector<4>) -> f64 {
         x[2]
     }
-    fn direction(&self) -> Crossing {
-        Crossing::PositiveToNonPositive
+    fn direction(&self) -> CrossingDirection {
+        CrossingDirection::PositiveToNonPositive
     }
 }
 
@@ -325,8 +325,8 @@ impl Guard<4> for SlipTouchdownGuard {
     fn value(&self, _t: f64, x: &Vector<4>) -> f64 {
         x[2] - self.height
     }
-    fn direction(&self) -> Crossing {
-        Crossing::PositiveToNonPositive
+    fn direction(&self) -> CrossingDirection {
+        CrossingDirection::PositiveToNonPositive
     }
 }
 

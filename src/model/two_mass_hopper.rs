@@ -15,7 +15,7 @@
 //!
 //! ground (eq. 4, foot held at z₂ = ż₂ = 0): m₁ z̈₁ = −m₁g − k(z₁ − L₀) − d_G ż₁, z̈₂ = 0.
 
-use super::{Crossing, Guard, Linearization, ModelError, VectorField, check};
+use super::{CrossingDirection, Guard, Linearization, ModelError, VectorField, check};
 use crate::math::{Matrix, Vector};
 use nalgebra::SMatrix;
 
@@ -257,8 +257,8 @@ impl Guard<4> for Touchdown {
     fn value(&self, _t: f64, x: &HopperState) -> f64 {
         x[1]
     }
-    fn direction(&self) -> Crossing {
-        Crossing::PositiveToNonPositive
+    fn direction(&self) -> CrossingDirection {
+        CrossingDirection::PositiveToNonPositive
     }
 }
 
@@ -277,8 +277,8 @@ impl Guard<4> for Liftoff<'_> {
     fn value(&self, _t: f64, x: &HopperState) -> f64 {
         self.0.contact_force(x)
     }
-    fn direction(&self) -> Crossing {
-        Crossing::NegativeToNonNegative
+    fn direction(&self) -> CrossingDirection {
+        CrossingDirection::NegativeToNonNegative
     }
 }
 

@@ -4,7 +4,7 @@ use super::{Legend, Panel, Panels, PlotError, Series, Style, color};
 use crate::analysis::slip::{ApexReturnMap, NumericalSlipMap, StepOutcome};
 use crate::analysis::slip_approx::ApproxSlipMap;
 use crate::analysis::{ApexMap, fixed_point};
-use crate::integrate::{DormandPrince54, Tolerance};
+use crate::integrate::{DenseIntegrator, DormandPrince54, Tolerance};
 use crate::math::Vector;
 use crate::model::VectorField;
 use crate::model::closed_form::{

@@ -1,6 +1,8 @@
 //! Simulator of the hop-in-place model, eq. (12): stance and flight phases switched at x = 0.
 
-use crate::integrate::{self, Advance, DormandPrince54, IntegrateError, Tolerance};
+use crate::integrate::{
+    self, Advance, DenseIntegrator, DormandPrince54, IntegrateError, Tolerance,
+};
 use crate::math::Vector;
 use crate::model::Guard;
 use crate::model::hop::{HopInPlace, HopLiftoff, HopPhase, HopTouchdown};

@@ -9,308 +9,25 @@
 //! guard scan is per step.
 //! Nothing here allocates after construction.
 
-use crate::integrate::{self, Advance, DormandPrince853, IntegrateError, Tolerance};
+use super::events::EventQueue;
+use super::stance_dispatch::{StanceRun, advance_stance};
+use super::{ApexState, Event, EventKind, EventSink, Phase, Sample, SimError, StanceRecord};
+use crate::integrate::{
+    self, Advance, DenseIntegrator, DormandPrince853, IntegrateError, Tolerance,
+};
 use crate::math::{Vec2, Vector};
 use crate::model::ModelError;
 use crate::model::running::{
-    Ballistic, FallGuard, FlightFailure, FusedStance, LegKinematics, LiftoffGuard,
-    MaxCompressionGuard, PeakForceGuard, RunningParams, Stance, leg_damping, touchdown_angle,
-    vbla_direction, vbla_foot_point,
+    Ballistic, FallGuard, FlightFailure, LegKinematics, LiftoffGuard, MaxCompressionGuard,
+    PeakForceGuard, RunningParams, Stance, touchdown_angle, vbla_direction, vbla_foot_point,
 };
 
 /// Integrator steps allowed per call of [`RunningSim::next_event`].
-const MAX_STEPS_PER_CALL: usize = 100_000;
+pub(super) const MAX_STEPS_PER_CALL: usize = 100_000;
 /// Events allowed inside one [`RunningSim::advance_to`] call before it reports a failure.
-const MAX_EVENTS_PER_ADVANCE: usize = 64;
+pub(super) const MAX_EVENTS_PER_ADVANCE: usize = 64;
 /// A stance longer than this many natural periods 2π/ω never lifts off (α ≥ A: no flight).
 const MAX_STANCE_PERIODS: f64 = 20.0;
-
-/// Phase of the gait.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Phase {
-    /// Ballistic flight.
-    Flight,
-    /// Foot on the ground.
-    Stance,
-}
-
-/// Kinds of hybrid events.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum EventKind {
-    /// The VBLA foot point reached the floor while descending; a stance begins.
-    Touchdown,
-    /// ṡ = 0 in stance (maximum compression, mid-stance).
-    MaxCompression,
-    /// A local maximum of the leg force.
-    PeakForce,
-    /// s = 0 with ṡ < 0; a flight begins.
-    Liftoff,
-    /// ẏ = 0 in flight (the Poincaré section Σ of §V).
-    Apex,
-    /// The centre of mass reached the floor.
-    Fall,
-}
-
-/// A located event: exact time, state x⁻, foot point and stride index.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Event {
-    /// What happened.
-    pub kind: EventKind,
-    /// Exact event time [s].
-    pub t: f64,
-    /// State (x, ẋ, y, ẏ) at the event.
-    pub x: Vector<4>,
-    /// Contact point in stance, VBLA foot point in flight.
-    pub foot: Vec2,
-    /// Stride index: incremented at each touchdown.
-    pub stride: u64,
-    /// Leg angle to the horizontal at this stride's touchdown [rad].
-    pub touchdown_angle: f64,
-}
-
-/// Receives events (a fixed buffer in the real-time loop, a `Vec` offline).
-pub trait EventSink {
-    /// Takes one event.
-    fn push(&mut self, event: Event);
-}
-
-impl EventSink for Vec<Event> {
-    fn push(&mut self, event: Event) {
-        Vec::push(self, event);
-    }
-}
-
-/// Discards events.
-impl EventSink for () {
-    fn push(&mut self, _event: Event) {}
-}
-
-/// A fixed-capacity event buffer that counts what it cannot hold (no allocation).
-#[derive(Clone, Debug)]
-pub struct EventBuffer<const C: usize> {
-    events: [Option<Event>; C],
-    len: usize,
-    dropped: u64,
-}
-
-impl<const C: usize> Default for EventBuffer<C> {
-    fn default() -> Self {
-        Self {
-            events: [None; C],
-            len: 0,
-            dropped: 0,
-        }
-    }
-}
-
-impl<const C: usize> EventBuffer<C> {
-    /// The buffered events, oldest first.
-    pub fn iter(&self) -> impl Iterator<Item = &Event> {
-        self.events[..self.len].iter().flatten()
-    }
-    /// Number of buffered events.
-    pub fn len(&self) -> usize {
-        self.len
-    }
-    /// Whether the buffer is empty.
-    pub fn is_empty(&self) -> bool {
-        self.len == 0
-    }
-    /// Events dropped because the buffer was full, since creation.
-    pub fn dropped(&self) -> u64 {
-        self.dropped
-    }
-    /// Empties the buffer (the drop count is kept).
-    pub fn clear(&mut self) {
-        self.len = 0;
-    }
-}
-
-impl<const C: usize> EventSink for EventBuffer<C> {
-    fn push(&mut self, event: Event) {
-        if self.len < C {
-            self.events[self.len] = Some(event);
-            self.len += 1;
-        } else {
-            self.dropped += 1;
-        }
-    }
-}
-
-/// What one stance looked like (for the gait metrics of Table III).
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct StanceRecord {
-    /// Touchdown time [s].
-    pub t_touchdown: f64,
-    /// Liftoff time [s] (NaN while the stance lasts).
-    pub t_liftoff: f64,
-    /// State at touchdown.
-    pub touchdown_state: Vector<4>,
-    /// State at liftoff.
-    pub liftoff_state: Vector<4>,
-    /// Contact point.
-    pub foot: Vec2,
-    /// Largest compression Δℓ [m].
-    pub max_compression: f64,
-    /// Time of the largest compression [s].
-    pub t_max_compression: f64,
-    /// Largest leg-force magnitude [N].
-    pub peak_force: f64,
-    /// Leg angle to the horizontal at touchdown [rad].
-    pub touchdown_angle: f64,
-}
-
-impl StanceRecord {
-    /// Contact time t_c [s].
-    pub fn contact_time(&self) -> f64 {
-        self.t_liftoff - self.t_touchdown
-    }
-
-    /// Marks what only the monitors fill as unknown (NaN), under [`StanceMonitors::None`].
-    fn without_monitors(self) -> Self {
-        Self {
-            max_compression: f64::NAN,
-            t_max_compression: f64::NAN,
-            peak_force: f64::NAN,
-            ..self
-        }
-    }
-}
-
-/// An apex (a point of the Poincaré section Σ, §V).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ApexState {
-    /// Apex time [s].
-    pub t: f64,
-    /// World state (x, ẋ, y, 0).
-    pub x: Vector<4>,
-    /// Centre-of-mass position at the last touchdown.
-    pub touchdown_position: Vec2,
-    /// Floor height [m].
-    pub floor: f64,
-}
-
-impl ApexState {
-    /// The paper's X = (x, ẋ, y, ẏ), measured from the position at the last touchdown (§V).
-    pub fn relative(&self) -> Vector<4> {
-        Vector::<4>::new(
-            self.x[0] - self.touchdown_position.x,
-            self.x[1],
-            self.x[2] - self.touchdown_position.y,
-            self.x[3],
-        )
-    }
-    /// Forward speed ẋ [m/s].
-    pub fn speed(&self) -> f64 {
-        self.x[1]
-    }
-    /// Absolute apex height above the floor [m].
-    pub fn height(&self) -> f64 {
-        self.x[2] - self.floor
-    }
-}
-
-/// A snapshot of the template at one instant (what the node publishes every tick).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Sample {
-    /// Time [s].
-    pub t: f64,
-    /// Phase.
-    pub phase: Phase,
-    /// Stride index.
-    pub stride: u64,
-    /// State (x, ẋ, y, ẏ).
-    pub x: Vector<4>,
-    /// Contact point in stance, VBLA foot point in flight.
-    pub foot: Vec2,
-    /// Leg length ℓ [m] (ℓ0 in flight).
-    pub leg_length: f64,
-    /// Unit leg direction from foot to centre of mass.
-    pub leg_direction: Vec2,
-    /// Compression s [m] (0 in flight).
-    pub compression: f64,
-    /// Compression rate ṡ [m/s] (0 in flight).
-    pub compression_rate: f64,
-    /// Leg force on the centre of mass [N] (zero in flight).
-    pub force: Vec2,
-    /// Leg stiffness m·ω² [N/m].
-    pub stiffness: f64,
-    /// Instantaneous damping m·ω·ε·(s⁴/δ² − s²) [N·s/m], eq. (15).
-    pub damping: f64,
-    /// Rest length ℓ0 [m].
-    pub rest_length: f64,
-    /// Amplitude δ [m] in force.
-    pub amplitude: f64,
-    /// Energy regulation ε [1/m²] in force.
-    pub energy_regulation: f64,
-    /// Forward speed at the last apex [m/s] (NaN before the first).
-    pub last_apex_speed: f64,
-}
-
-/// One stance integration: the field, its guards and monitors (as for
-/// [`integrate::advance_monitored`]) and the time to stop at.
-struct StanceRun<'a> {
-    stance: &'a Stance<'a>,
-    guards: &'a [&'a dyn crate::model::Guard<4>],
-    monitors: &'a [&'a dyn crate::model::Guard<4>],
-    t_cap: f64,
-}
-
-impl StanceRun<'_> {
-    /// [`integrate::advance_monitored`] with the vector field `sys` (this stance's, or its fused
-    /// copy); always inlined, so that it is compiled with its caller's target features.
-    #[inline(always)]
-    fn advance<S: crate::model::VectorField<4>>(
-        &self,
-        ig: &mut DormandPrince853<4>,
-        sys: &S,
-        on_monitor: &mut dyn FnMut(integrate::Crossing<4>),
-    ) -> Result<Advance<4>, IntegrateError> {
-        integrate::advance_monitored(
-            ig,
-            sys,
-            self.guards,
-            self.monitors,
-            on_monitor,
-            self.t_cap,
-            MAX_STEPS_PER_CALL,
-        )
-    }
-}
-
-/// Integrates the stance to `run.t_cap` or the first guard crossing. On an x86-64 CPU with AVX2
-/// and FMA, in the default build (for any x86-64), the same code runs compiled for those
-/// ([`advance_stance_fused`]): +5 to +11 % strides/s.
-fn advance_stance(
-    ig: &mut DormandPrince853<4>,
-    run: &StanceRun,
-    on_monitor: &mut dyn FnMut(integrate::Crossing<4>),
-) -> Result<Advance<4>, IntegrateError> {
-    #[cfg(target_arch = "x86_64")]
-    if !crate::math::FUSED
-        && std::arch::is_x86_feature_detected!("avx2")
-        && std::arch::is_x86_feature_detected!("fma")
-    {
-        // SAFETY: the CPU has both target features (detected just above).
-        #[allow(unsafe_code)]
-        return unsafe { advance_stance_fused(ig, run, on_monitor) };
-    }
-    run.advance(ig, run.stance, on_monitor)
-}
-
-/// [`advance_stance`] compiled for AVX2 and FMA, with the stance field's and the integrator's
-/// multiply–adds fused ([`FusedStance`]); the integrator inlines here, so it gets them too.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn advance_stance_fused(
-    ig: &mut DormandPrince853<4>,
-    run: &StanceRun,
-    on_monitor: &mut dyn FnMut(integrate::Crossing<4>),
-) -> Result<Advance<4>, IntegrateError> {
-    run.advance(ig, &FusedStance(*run.stance), on_monitor)
-}
 
 /// Which stance events a [`RunningSim`] looks for besides liftoff and falls.
 ///
@@ -324,62 +41,6 @@ pub enum StanceMonitors {
     All,
     /// Neither: those three [`StanceRecord`] fields are NaN.
     None,
-}
-
-/// Simulation failures.
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-pub enum SimError {
-    /// Invalid parameters or initial state.
-    #[error(transparent)]
-    Model(#[from] ModelError),
-    /// The stance integration failed.
-    #[error(transparent)]
-    Integrate(#[from] IntegrateError),
-    /// The VBLA foot point is at or below the floor when the descent begins: no touchdown
-    /// crossing can happen.
-    #[error(
-        "the state never touches down: at t = {t} s, when the descent begins, the VBLA foot point is {foot_height} m from the floor (raise the apex or shorten the leg)"
-    )]
-    NeverTouchesDown {
-        /// Time of the check [s].
-        t: f64,
-        /// Foot-point height [m].
-        foot_height: f64,
-    },
-    /// The stance did not end: the hop has no flight (α ≥ A, §IV).
-    #[error(
-        "no liftoff within {duration} s of the touchdown at t = {t_touchdown} s: the gait has no flight (δ too small for α = g/ω², see eq. 9)"
-    )]
-    NoLiftoff {
-        /// Touchdown time [s].
-        t_touchdown: f64,
-        /// How long the stance was followed [s].
-        duration: f64,
-    },
-    /// The apex forward speed is not positive.
-    #[error(
-        "backward running: forward speed {speed} m/s at the apex at t = {t} s (the model runs forward only)"
-    )]
-    BackwardRunning {
-        /// Apex time [s].
-        t: f64,
-        /// Forward speed [m/s].
-        speed: f64,
-    },
-    /// The simulator fell earlier and must be reset.
-    #[error("the model fell (centre of mass reached the floor at t = {t} s); reset it")]
-    Fallen {
-        /// Time of the fall [s].
-        t: f64,
-    },
-    /// More events than expected in one advance (a chattering contact).
-    #[error(
-        "more than {MAX_EVENTS_PER_ADVANCE} events in one advance ending at t = {t} s (grazing contact)"
-    )]
-    TooManyEvents {
-        /// Target time [s].
-        t: f64,
-    },
 }
 
 /// The mutable hybrid state of the running model (Drake's Context); [`RunningParams`] is the
@@ -407,35 +68,6 @@ pub struct RunningSim {
     stance_first_step: Option<f64>,
     monitors: StanceMonitors,
     queue: EventQueue,
-}
-
-/// Events located but not yet handed out (monitor crossings found inside a step).
-#[derive(Clone, Debug, Default)]
-struct EventQueue {
-    events: [Option<Event>; QUEUE_CAPACITY],
-    head: usize,
-    len: usize,
-}
-
-/// Capacity of the internal event queue (a stance step yields at most a few events).
-const QUEUE_CAPACITY: usize = 16;
-
-impl EventQueue {
-    fn push(&mut self, e: Event) {
-        if self.len < QUEUE_CAPACITY {
-            self.events[(self.head + self.len) % QUEUE_CAPACITY] = Some(e);
-            self.len += 1;
-        }
-    }
-    fn pop(&mut self) -> Option<Event> {
-        if self.len == 0 {
-            return None;
-        }
-        let e = self.events[self.head].take();
-        self.head = (self.head + 1) % QUEUE_CAPACITY;
-        self.len -= 1;
-        e
-    }
 }
 
 impl RunningSim {
@@ -687,7 +319,8 @@ impl RunningSim {
         }
     }
 
-    fn foot_point(&self) -> Vec2 {
+    /// Contact point in stance, VBLA foot point in flight.
+    pub(super) fn foot_point(&self) -> Vec2 {
         match self.phase {
             Phase::Stance => self.foot,
             Phase::Flight => vbla_foot_point(&self.params, &self.x),
@@ -881,42 +514,7 @@ impl RunningSim {
 
     /// The template's state now.
     pub fn sample(&self) -> Sample {
-        let p = &self.params;
-        let (leg, force, damping) = match self.phase {
-            Phase::Stance => {
-                let leg = LegKinematics::new(p, &self.foot, &self.x);
-                let stance = Stance::new(p, self.foot);
-                (leg, stance.force(&self.x), leg_damping(p, leg.compression))
-            }
-            Phase::Flight => {
-                let o = vbla_direction(p, self.x[1], self.x[3]);
-                let leg = LegKinematics {
-                    length: p.leg_length,
-                    direction: -o,
-                    compression: 0.0,
-                    compression_rate: 0.0,
-                };
-                (leg, Vec2::zeros(), 0.0)
-            }
-        };
-        Sample {
-            t: self.t,
-            phase: self.phase,
-            stride: self.stride,
-            x: self.x,
-            foot: self.foot_point(),
-            leg_length: leg.length,
-            leg_direction: leg.direction,
-            compression: leg.compression,
-            compression_rate: leg.compression_rate,
-            force,
-            stiffness: p.stiffness,
-            damping,
-            rest_length: p.leg_length,
-            amplitude: p.amplitude,
-            energy_regulation: p.energy_regulation,
-            last_apex_speed: self.last_apex_speed,
-        }
+        Sample::of(self)
     }
 
     /// Mechanical energy ½m‖v‖² + m·g·y + ½k·s² [J] (conserved when ε = 0).

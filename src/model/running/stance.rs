@@ -5,7 +5,7 @@
 use super::RunningParams;
 use crate::math::Matrix;
 use crate::math::{Vec2, Vector, mul_add_when};
-use crate::model::{Crossing, Guard, Linearization, VectorField};
+use crate::model::{CrossingDirection, Guard, Linearization, VectorField};
 use nalgebra::Matrix2;
 
 /// Leg geometry in stance (§V): ℓ = ‖p − p_χ‖, û = (p − p_χ)/ℓ, s = ℓ0 − ℓ, ṡ = −ûᵀṗ.
@@ -234,8 +234,8 @@ impl Guard<4> for LiftoffGuard<'_> {
         let l0 = self.0.params.leg_length;
         (l0 * l0 - (dx * dx + dy * dy)) * self.0.inv_two_leg_length
     }
-    fn direction(&self) -> Crossing {
-        Crossing::PositiveToNonPositive
+    fn direction(&self) -> CrossingDirection {
+        CrossingDirection::PositiveToNonPositive
     }
 }
 
@@ -248,8 +248,8 @@ impl Guard<4> for MaxCompressionGuard<'_> {
     fn value(&self, _t: f64, x: &Vector<4>) -> f64 {
         -((x[0] - self.0.foot.x) * x[1] + (x[2] - self.0.foot.y) * x[3])
     }
-    fn direction(&self) -> Crossing {
-        Crossing::PositiveToNonPositive
+    fn direction(&self) -> CrossingDirection {
+        CrossingDirection::PositiveToNonPositive
     }
 }
 
@@ -261,8 +261,8 @@ impl Guard<4> for PeakForceGuard<'_> {
     fn value(&self, _t: f64, x: &Vector<4>) -> f64 {
         self.0.force_rate(x)
     }
-    fn direction(&self) -> Crossing {
-        Crossing::PositiveToNonPositive
+    fn direction(&self) -> CrossingDirection {
+        CrossingDirection::PositiveToNonPositive
     }
 }
 
@@ -277,7 +277,7 @@ impl Guard<4> for FallGuard {
     fn value(&self, _t: f64, x: &Vector<4>) -> f64 {
         x[2] - self.floor
     }
-    fn direction(&self) -> Crossing {
-        Crossing::PositiveToNonPositive
+    fn direction(&self) -> CrossingDirection {
+        CrossingDirection::PositiveToNonPositive
     }
 }
