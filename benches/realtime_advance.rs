@@ -1,20 +1,13 @@
 //! Real-time mode: the time of one 1 ms advance (model only), as percentiles over 200,000 ticks
 //! (≈ 580 strides). Run with `cargo bench --bench realtime_advance`.
 
-use quartic_gait::integrate::Tolerance;
-use quartic_gait::model::running::RunningParams;
-use quartic_gait::sim::{EventBuffer, RunningSim};
+#[path = "../tests/common/mod.rs"]
+mod common;
+use quartic_gait::sim::EventBuffer;
 use std::time::Instant;
 
 fn main() {
-    let mut sim = RunningSim::at_apex(
-        RunningParams::marathon(),
-        0.0,
-        5.46,
-        0.92,
-        Tolerance::DEFAULT,
-    )
-    .expect("start");
+    let mut sim = common::marathon_sim();
     let mut events = EventBuffer::<16>::default();
     let n = 200_000usize;
     let mut ns = Vec::with_capacity(n);

@@ -8,6 +8,10 @@ use quartic_gait::integrate::Tolerance;
 use quartic_gait::model::running::RunningParams;
 use quartic_gait::sim::{RunningSim, StanceMonitors};
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+use common::MARATHON_APEX;
+
 fn strides(c: &mut Criterion) {
     let p = RunningParams::marathon();
     let lc = fixed_point(p, None).expect("marathon limit cycle");
@@ -45,11 +49,11 @@ fn strides(c: &mut Criterion) {
     }
     g.throughput(Throughput::Elements(1));
     g.bench_function("fixed point (Newton shooting)", |b| {
-        b.iter(|| fixed_point(p, Some((5.46, 0.92))).expect("fixed point"))
+        b.iter(|| fixed_point(p, Some(MARATHON_APEX)).expect("fixed point"))
     });
     g.bench_function("fixed point + Floquet multipliers (variational)", |b| {
         b.iter(|| {
-            let lc = fixed_point(p, Some((5.46, 0.92))).expect("fixed point");
+            let lc = fixed_point(p, Some(MARATHON_APEX)).expect("fixed point");
             apex_stability(&p, lc.fixed_point[1], lc.apex_height, SHOOTING_TOLERANCE)
                 .expect("stability")
         })

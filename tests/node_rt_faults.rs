@@ -3,39 +3,15 @@
 //! force stays continuous); the ticks allocate nothing after warm-up (Drake's LimitMalloc), also
 //! at apexes where the speed controller sets δ.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicU64, Ordering};
-
+mod common;
+use common::alloc::{Counting, allocations};
 use quartic_gait::analysis::regulation::SpeedController;
 use quartic_gait::model::running::RunningParams;
 use quartic_gait::rt::{Capacities, Fault, ResetPoint, RtStats, Target, rt_pair};
 use quartic_gait::sim::{EventKind, Phase};
 
-struct Counting;
-thread_local! {
-    // Only the thread under test counts: the other tests of this binary run in parallel.
-    static COUNT: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-}
-static ALLOCS: AtomicU64 = AtomicU64::new(0);
-
-// SAFETY: forwards to the system allocator; only counts.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        if COUNT.with(|c| c.get()) {
-            ALLOCS.fetch_add(1, Ordering::Relaxed);
-        }
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        if COUNT.with(|c| c.get()) {
-            ALLOCS.fetch_add(1, Ordering::Relaxed);
-        }
-        unsafe { System.realloc(p, l, n) }
-    }
-}
+// Counts per thread: only the thread under test counts (the other tests of this binary run in
+// parallel).
 #[global_allocator]
 static A: Counting = Counting;
 
@@ -61,7 +37,7 @@ fn ticks_allocate_nothing_after_warm_up() {
     // Then a cmd_vel: the speed controller is built here, off the loop; the loop's apexes under
     // it (δ from the controller, set_params_in_flight) are counted too.
     let ctl = SpeedController::new(&q, 5.0).expect("controller");
-    COUNT.with(|c| c.set(true));
+    let before = allocations();
     for k in 500..3500 {
         core.run_due(core.deadline_ns(k));
         while io.samples.pop().is_ok() {}
@@ -69,8 +45,8 @@ fn ticks_allocate_nothing_after_warm_up() {
             io.targets.write(Target::regulated(ctl));
         }
     }
-    COUNT.with(|c| c.set(false));
-    assert_eq!(ALLOCS.load(Ordering::SeqCst), 0, "the loop allocated");
+    let allocated = allocations() - before;
+    assert_eq!(allocated, 0, "the loop allocated");
     assert_eq!(RtStats::get(&io.stats.sample_drops), 0);
     assert!(
         RtStats::get(&io.stats.regulated_strides) >= 3,

@@ -4,6 +4,8 @@
 //! Fig. 5 set-up: m = 80 kg, ℓ0 = 1 m, g = 9.81 m/s², start at the apex y0 = ℓ0 with speed
 //! ẋ0 = 5 m/s, E_s = m/2·ẋ0² + m·g·ℓ0; stable = more than 24 successful steps.
 
+mod common;
+use common::assert_near;
 use quartic_gait::analysis::slip::{
     ApexReturnMap, NumericalSlipMap, StepOutcome, compare_stance, count_steps, fixed_point,
     is_stable, stability_edge,
@@ -51,41 +53,32 @@ fn angle_range(approx: bool) -> (f64, f64) {
     )
 }
 
-#[track_caller]
-fn assert_edge(what: &str, got: f64, paper: f64, tol: f64) {
-    eprintln!("{what}: reproduced {got:.3}, paper {paper}");
-    assert!(
-        (got - paper).abs() <= tol,
-        "{what}: got {got}, paper {paper}, |Δ| > {tol}"
-    );
-}
-
 #[test]
 fn fig5d_numerical_stiffness_range_is_10_5_to_12_5_kn_per_m() {
     let (lo, hi) = stiffness_range(false);
-    assert_edge("numerical k_min [kN/m]", lo / 1e3, 10.5, 0.15);
-    assert_edge("numerical k_max [kN/m]", hi / 1e3, 12.5, 0.15);
+    assert_near("numerical k_min [kN/m]", lo / 1e3, 10.5, 0.15);
+    assert_near("numerical k_max [kN/m]", hi / 1e3, 12.5, 0.15);
 }
 
 #[test]
 fn fig5a_approximate_stiffness_range_is_10_6_to_12_2_kn_per_m() {
     let (lo, hi) = stiffness_range(true);
-    assert_edge("approximate k_min [kN/m]", lo / 1e3, 10.6, 0.15);
-    assert_edge("approximate k_max [kN/m]", hi / 1e3, 12.2, 0.15);
+    assert_near("approximate k_min [kN/m]", lo / 1e3, 10.6, 0.15);
+    assert_near("approximate k_max [kN/m]", hi / 1e3, 12.2, 0.15);
 }
 
 #[test]
 fn fig5e_numerical_angle_range_is_58_0_to_60_7_degrees() {
     let (lo, hi) = angle_range(false);
-    assert_edge("numerical α0_min [deg]", lo, 58.0, 0.25);
-    assert_edge("numerical α0_max [deg]", hi, 60.7, 0.25);
+    assert_near("numerical α0_min [deg]", lo, 58.0, 0.25);
+    assert_near("numerical α0_max [deg]", hi, 60.7, 0.25);
 }
 
 #[test]
 fn fig5b_approximate_angle_range_is_58_6_to_60_3_degrees() {
     let (lo, hi) = angle_range(true);
-    assert_edge("approximate α0_min [deg]", lo, 58.6, 0.25);
-    assert_edge("approximate α0_max [deg]", hi, 60.3, 0.25);
+    assert_near("approximate α0_min [deg]", lo, 58.6, 0.25);
+    assert_near("approximate α0_max [deg]", hi, 60.3, 0.25);
 }
 
 #[test]

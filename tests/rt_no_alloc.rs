@@ -1,50 +1,22 @@
 //! The real-time mode allocates nothing: a counting global allocator sees zero allocations over
 //! 20,000 advances of 1 ms (about 60 strides with all their events) after construction.
 
-use quartic_gait::integrate::Tolerance;
+mod common;
+use common::alloc::{Counting, allocations};
 use quartic_gait::model::running::RunningParams;
-use quartic_gait::sim::{EventBuffer, RunningSim};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use quartic_gait::sim::EventBuffer;
 
-struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-thread_local! {
-    // Only the thread under test counts (the harness's own threads allocate too).
-    static COUNTING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-}
-
-// SAFETY: forwards to the system allocator and only counts calls.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTING.with(|c| c.get()) {
-            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        }
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
+// Counts per thread: only the thread under test counts (the harness's own threads allocate too).
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
 #[test]
 fn realtime_advance_does_not_allocate() {
-    let mut sim = RunningSim::at_apex(
-        RunningParams::marathon(),
-        0.0,
-        5.46,
-        0.92,
-        Tolerance::DEFAULT,
-    )
-    .unwrap();
+    let mut sim = common::marathon_sim();
     let mut events = EventBuffer::<16>::default();
     // A new δ mid-run is part of the real-time path too.
     let p2 = RunningParams::marathon().with_amplitude(0.1247).unwrap();
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    COUNTING.with(|c| c.set(true));
+    let before = allocations();
     let mut n_events = 0;
     for k in 1..=20_000u32 {
         events.clear();
@@ -55,8 +27,25 @@ fn realtime_advance_does_not_allocate() {
         }
         std::hint::black_box(sim.sample());
     }
-    COUNTING.with(|c| c.set(false));
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = allocations();
     assert_eq!(after - before, 0, "allocations in the real-time path");
     assert!(n_events > 200, "the run crossed many events ({n_events})");
+}
+
+#[test]
+fn the_counting_allocator_counts_this_thread_only() {
+    let before = allocations();
+    let v = std::hint::black_box(vec![0u8; 64]);
+    assert_eq!(allocations() - before, 1);
+    drop(v);
+    // A thousand allocations on another thread; spawning it allocates a few here.
+    let before = allocations();
+    std::thread::spawn(|| {
+        (0..1000)
+            .map(|_| std::hint::black_box(vec![0u8; 64]).len())
+            .sum::<usize>()
+    })
+    .join()
+    .unwrap();
+    assert!(allocations() - before < 100);
 }

@@ -29,14 +29,7 @@ fn energy_is_conserved_without_regulation_over_1000_strides() {
 
 #[test]
 fn leg_force_is_zero_at_touchdown_and_liftoff() {
-    let mut sim = RunningSim::at_apex(
-        RunningParams::marathon(),
-        0.0,
-        5.46,
-        0.92,
-        Tolerance::DEFAULT,
-    )
-    .unwrap();
+    let mut sim = common::marathon_sim();
     let mut seen = 0;
     for _ in 0..200 {
         let Some(e) = sim.next_event(f64::INFINITY).unwrap() else {

@@ -2,32 +2,12 @@
 //! steps and 110,000 approximate ones. Allocations are counted per thread, so the test
 //! harness's own threads do not count.
 
+mod common;
+use common::alloc::{Counting, allocations};
 use quartic_gait::analysis::slip::{NumericalSlipMap, StepOutcome, count_steps};
 use quartic_gait::analysis::slip_approx::ApproxSlipMap;
 use quartic_gait::integrate::Tolerance;
 use quartic_gait::model::slip::SlipParams;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-struct Counting;
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-// SAFETY: forwards to the system allocator and only counts calls.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;

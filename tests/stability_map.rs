@@ -3,6 +3,7 @@
 //! find the marathon gait's fixed point; CSV, JSON and bad ranges.
 
 mod common;
+use common::assert_near;
 use common::cli::run;
 use quartic_gait::analysis::stability_map::{Axis, SlipSweep};
 
@@ -27,15 +28,6 @@ fn stable_interval(axis: Axis, stable: &[bool], inside: f64) -> (f64, f64) {
     (axis.value(a), axis.value(b))
 }
 
-#[track_caller]
-fn near(what: &str, got: f64, paper: f64, tol: f64) {
-    eprintln!("{what}: map {got:.3}, paper {paper}");
-    assert!(
-        (got - paper).abs() <= tol,
-        "{what}: map {got}, paper {paper}, tolerance {tol}"
-    );
-}
-
 #[test]
 fn slip_map_along_60_degrees_and_11_kn_per_m_matches_fig5() {
     let k_axis: Axis = "9000:14000:101".parse().unwrap(); // 50 N/m
@@ -53,14 +45,14 @@ fn slip_map_along_60_degrees_and_11_kn_per_m_matches_fig5() {
         let (lo, hi) = stable_interval(k_axis, &flags, 11_500.0);
         let tol = 0.15 + k_axis.step() / 1e3;
         let name = if approx { "approximate" } else { "numerical" };
-        near(&format!("{name} k_min [kN/m]"), lo / 1e3, k_lo, tol);
-        near(&format!("{name} k_max [kN/m]"), hi / 1e3, k_hi, tol);
+        assert_near(&format!("{name} k_min [kN/m]"), lo / 1e3, k_lo, tol);
+        assert_near(&format!("{name} k_max [kN/m]"), hi / 1e3, k_hi, tol);
         let m = sw.run(at11, a_axis, &|| {});
         let flags: Vec<bool> = m.cells.iter().map(|c| c.stable).collect();
         let (lo, hi) = stable_interval(a_axis, &flags, 59.5);
         let tol = 0.25 + a_axis.step();
-        near(&format!("{name} α0_min [deg]"), lo, a_lo, tol);
-        near(&format!("{name} α0_max [deg]"), hi, a_hi, tol);
+        assert_near(&format!("{name} α0_min [deg]"), lo, a_lo, tol);
+        assert_near(&format!("{name} α0_max [deg]"), hi, a_hi, tol);
     }
 }
 
@@ -94,8 +86,8 @@ fn slip_map_csv_and_json_through_the_cli() {
         .filter(|r| r[3] == "true")
         .map(|r| r[0].parse().unwrap())
         .collect();
-    near("CSV k_min [kN/m]", stable[0] / 1e3, 10.5, 0.2);
-    near(
+    assert_near("CSV k_min [kN/m]", stable[0] / 1e3, 10.5, 0.2);
+    assert_near(
         "CSV k_max [kN/m]",
         stable[stable.len() - 1] / 1e3,
         12.5,

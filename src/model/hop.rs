@@ -9,13 +9,13 @@ use crate::model::oscillator::quartic_energy;
 /// Parameters of eqs. (10)–(11).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HopInPlace {
-    /// Stance frequency ω = √(k/m) [1/s].
+    /// Stance frequency ω = √(k/m) (1/s).
     pub omega: f64,
-    /// Energy regulation ε [1/m²].
+    /// Energy regulation ε (1/m²).
     pub epsilon: f64,
-    /// Amplitude parameter δ [m], δ > α.
+    /// Amplitude parameter δ (m), δ > α.
     pub delta: f64,
-    /// Acceleration bias α = g/ω² [m], eq. (11).
+    /// Acceleration bias α = g/ω² (m), eq. (11).
     pub alpha: f64,
 }
 

@@ -8,42 +8,42 @@ use super::{ModelError, check};
 /// The gait to emulate (inputs of Table II).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GaitSpec {
-    /// Desired forward speed v_d [m/s].
+    /// Desired forward speed v_d (m/s).
     pub speed: f64,
-    /// Mass m [kg].
+    /// Mass m (kg).
     pub mass: f64,
-    /// Leg rest length ℓ0 [m].
+    /// Leg rest length ℓ0 (m).
     pub leg_length: f64,
-    /// Contact time t_c [s].
+    /// Contact time t_c (s).
     pub contact_time: f64,
     /// Duty factor DF = t_c / (2(t_c + t_f)), eq. (17).
     pub duty_factor: f64,
-    /// Gravity g [m/s²].
+    /// Gravity g (m/s²).
     pub gravity: f64,
 }
 
 /// The derived quantities of Table II.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Design {
-    /// Maximum force f_max [N], eq. (17).
+    /// Maximum force f_max (N), eq. (17).
     pub f_max: f64,
-    /// Angle of attack α_o [deg], eq. (21).
+    /// Angle of attack α_o (deg), eq. (21).
     pub touchdown_angle_deg: f64,
-    /// Vertical touchdown speed v_y(t_TD) [m/s], eq. (20).
+    /// Vertical touchdown speed v_y(t_TD) (m/s), eq. (20).
     pub touchdown_vy: f64,
     /// VBLA parameter μ, eq. (22).
     pub vbla_mu: f64,
-    /// Maximum leg compression Δℓ [m], eq. (19).
+    /// Maximum leg compression Δℓ (m), eq. (19).
     pub max_compression: f64,
-    /// Leg stiffness k_p [N/m], eq. (18).
+    /// Leg stiffness k_p (N/m), eq. (18).
     pub stiffness: f64,
-    /// Stance frequency ω [rad/s], eq. (18).
+    /// Stance frequency ω (rad/s), eq. (18).
     pub omega: f64,
-    /// Acceleration bias α = g/ω² [m], eq. (11).
+    /// Acceleration bias α = g/ω² (m), eq. (11).
     pub alpha: f64,
-    /// Amplitude parameter δ [m], eq. (23).
+    /// Amplitude parameter δ (m), eq. (23).
     pub amplitude: f64,
-    /// Flight time t_f [s] implied by the duty factor, eq. (17).
+    /// Flight time t_f (s) implied by the duty factor, eq. (17).
     pub flight_time: f64,
 }
 

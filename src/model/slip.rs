@@ -18,15 +18,15 @@ use crate::model::{CrossingDirection, Guard, ModelError, VectorField, check};
 /// Validated parameters of the SLIP (Fig. 1; the paper's human: m = 80 kg, ℓ0 = 1 m, g = 9.81).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct SlipParams {
-    /// Mass m [kg].
+    /// Mass m (kg).
     pub mass: f64,
-    /// Leg stiffness k [N/m].
+    /// Leg stiffness k (N/m).
     pub stiffness: f64,
-    /// Leg rest length ℓ0 [m].
+    /// Leg rest length ℓ0 (m).
     pub leg_length: f64,
-    /// Angle of attack α0 [rad], the leg angle to the ground held in flight, in (0, π/2).
+    /// Angle of attack α0 (rad), the leg angle to the ground held in flight, in (0, π/2).
     pub angle_of_attack: f64,
-    /// Gravity g [m/s²].
+    /// Gravity g (m/s²).
     pub gravity: f64,
 }
 
@@ -97,7 +97,7 @@ impl SlipParams {
         Self::with_degrees(80.0, stiffness, 1.0, angle_of_attack_deg, 9.81)
     }
 
-    /// Touchdown height ℓ0·sin α0 [m] (eq. 24): the lowest apex from which the leg can land.
+    /// Touchdown height ℓ0·sin α0 (m; eq. 24): the lowest apex from which the leg can land.
     #[inline]
     pub fn touchdown_height(&self) -> f64 {
         self.leg_length * self.angle_of_attack.sin()
@@ -109,13 +109,13 @@ impl SlipParams {
         self.stiffness * self.leg_length / (self.mass * self.gravity)
     }
 
-    /// Stiffness k = k̃·m·g/ℓ0 [N/m] for a dimensionless k̃ (eq. 28, §4.4).
+    /// Stiffness k = k̃·m·g/ℓ0 (N/m) for a dimensionless k̃ (eq. 28, §4.4).
     #[inline]
     pub fn stiffness_from_dimensionless(k_tilde: f64, mass: f64, leg_length: f64, g: f64) -> f64 {
         k_tilde * mass * g / leg_length
     }
 
-    /// System energy E_s = m/2·ẋ² + m·g·y [J] at an apex of height y and speed ẋ (Fig. 5).
+    /// System energy E_s = m/2·ẋ² + m·g·y (J) at an apex of height y and speed ẋ (Fig. 5).
     #[inline]
     pub fn system_energy(&self, apex_height: f64, speed: f64) -> f64 {
         0.5 * self.mass * speed * speed + self.mass * self.gravity * apex_height
@@ -173,9 +173,9 @@ impl SlipParams {
 /// The touchdown reached from an apex (eq. 24).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Touchdown {
-    /// Flight time from the apex [s].
+    /// Flight time from the apex (s).
     pub flight_time: f64,
-    /// Velocity (ẋ, ẏ) at touchdown [m/s].
+    /// Velocity (ẋ, ẏ) at touchdown (m/s).
     pub velocity: Vec2,
     /// The same state in the polar coordinates of Fig. 1.
     pub polar: Polar,
@@ -185,13 +185,13 @@ pub struct Touchdown {
 /// ground direction at the foot, and their rates.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Polar {
-    /// Leg length r [m].
+    /// Leg length r (m).
     pub r: f64,
-    /// ṙ [m/s].
+    /// ṙ (m/s).
     pub r_dot: f64,
-    /// φ [rad].
+    /// φ (rad).
     pub phi: f64,
-    /// φ̇ [rad/s].
+    /// φ̇ (rad/s).
     pub phi_dot: f64,
 }
 
@@ -239,11 +239,11 @@ impl Polar {
 /// The stance vector field, eq. (1): p̈ = (k/m)·(ℓ0 − ℓ)·û − g·ŷ about the foot at the origin.
 #[derive(Clone, Copy, Debug)]
 pub struct SlipStance {
-    /// k/m = ω0² [1/s²].
+    /// k/m = ω0² (1/s²).
     stiffness_per_mass: f64,
-    /// ℓ0 [m].
+    /// ℓ0 (m).
     leg_length: f64,
-    /// g [m/s²].
+    /// g (m/s²).
     gravity: f64,
 }
 
@@ -257,7 +257,7 @@ impl SlipStance {
         }
     }
 
-    /// Leg compression ℓ0 − ℓ [m] at the stance-frame state `x`.
+    /// Leg compression ℓ0 − ℓ (m) at the stance-frame state `x`.
     #[inline]
     pub fn compression(&self, x: &Vector<4>) -> f64 {
         self.leg_length - x[0].hypot(x[2])
@@ -317,7 +317,7 @@ impl Guard<4> for SlipGroundGuard {
 /// closed form by [`SlipParams::touchdown`]; the guard states the same event for integrators.
 #[derive(Clone, Copy, Debug)]
 pub struct SlipTouchdownGuard {
-    /// ℓ0·sin α0 [m].
+    /// ℓ0·sin α0 (m).
     pub height: f64,
 }
 

@@ -19,7 +19,7 @@ use super::{CrossingDirection, Guard, Linearization, ModelError, VectorField, ch
 use crate::math::{Matrix, Vector};
 use nalgebra::SMatrix;
 
-/// The hopper's state (z₁, z₂, ż₁, ż₂) [m, m, m/s, m/s].
+/// The hopper's state (z₁, z₂, ż₁, ż₂) (m, m, m/s, m/s).
 pub type HopperState = Vector<4>;
 
 /// A row gradient ∂h/∂x of a scalar guard on the state.
@@ -28,19 +28,19 @@ pub type Gradient = SMatrix<f64, 1, 4>;
 /// Physical parameters of the hopper (§2.1, §4.1).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct TwoMassHopper {
-    /// Gravity g [m/s²].
+    /// Gravity g (m/s²).
     pub gravity: f64,
-    /// Total mass m = m₁ + m₂ [kg].
+    /// Total mass m = m₁ + m₂ (kg).
     pub mass: f64,
     /// Mass ratio μ = m₁/m ∈ (0, 1): the share of the upper particle (§2.1).
     pub mass_ratio: f64,
-    /// Spring stiffness k [N/m].
+    /// Spring stiffness k (N/m).
     pub stiffness: f64,
-    /// Flight-phase damping d_F [N·s/m].
+    /// Flight-phase damping d_F (N·s/m).
     pub damping_flight: f64,
-    /// Ground-phase damping d_G [N·s/m] (negative: the actuator injects energy).
+    /// Ground-phase damping d_G (N·s/m; negative: the actuator injects energy).
     pub damping_ground: f64,
-    /// Rest length L₀ of the spring [m].
+    /// Rest length L₀ of the spring (m).
     pub leg_length: f64,
 }
 
@@ -95,17 +95,17 @@ impl TwoMassHopper {
         Ok(*self)
     }
 
-    /// Upper mass m₁ = μm [kg].
+    /// Upper mass m₁ = μm (kg).
     pub fn upper_mass(&self) -> f64 {
         self.mass_ratio * self.mass
     }
 
-    /// Lower (foot) mass m₂ = (1 − μ)m [kg].
+    /// Lower (foot) mass m₂ = (1 − μ)m (kg).
     pub fn lower_mass(&self) -> f64 {
         (1.0 - self.mass_ratio) * self.mass
     }
 
-    /// α = √(k/m) [1/s] (eqs. 5–6).
+    /// α = √(k/m) (1/s; eqs. 5–6).
     pub fn alpha(&self) -> f64 {
         (self.stiffness / self.mass).sqrt()
     }
@@ -170,7 +170,7 @@ impl TwoMassHopper {
         Matrix::<4>::from_diagonal(&Vector::<4>::new(1.0, 1.0, 1.0, 0.0))
     }
 
-    /// Total mechanical energy (kinetic + gravitational + spring) [J] (Fig. 4).
+    /// Total mechanical energy (kinetic + gravitational + spring) (J; Fig. 4).
     pub fn energy(&self, x: &HopperState) -> f64 {
         let (m1, m2) = (self.upper_mass(), self.lower_mass());
         let s = x[0] - x[1] - self.leg_length;

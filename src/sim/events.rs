@@ -37,7 +37,7 @@ pub enum EventKind {
 pub struct Event {
     /// What happened.
     pub kind: EventKind,
-    /// Exact event time [s].
+    /// Exact event time (s).
     pub t: f64,
     /// State (x, ẋ, y, ẏ) at the event.
     pub x: Vector<4>,
@@ -45,7 +45,7 @@ pub struct Event {
     pub foot: Vec2,
     /// Stride index: incremented at each touchdown.
     pub stride: u64,
-    /// Leg angle to the horizontal at this stride's touchdown [rad].
+    /// Leg angle to the horizontal at this stride's touchdown (rad).
     pub touchdown_angle: f64,
 }
 

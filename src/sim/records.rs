@@ -9,9 +9,9 @@ use crate::model::running::{LegKinematics, Stance, leg_damping, vbla_direction};
 /// What one stance looked like (for the gait metrics of Table III).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct StanceRecord {
-    /// Touchdown time [s].
+    /// Touchdown time (s).
     pub t_touchdown: f64,
-    /// Liftoff time [s] (NaN while the stance lasts).
+    /// Liftoff time (s; NaN while the stance lasts).
     pub t_liftoff: f64,
     /// State at touchdown.
     pub touchdown_state: Vector<4>,
@@ -19,18 +19,18 @@ pub struct StanceRecord {
     pub liftoff_state: Vector<4>,
     /// Contact point.
     pub foot: Vec2,
-    /// Largest compression Δℓ [m].
+    /// Largest compression Δℓ (m).
     pub max_compression: f64,
-    /// Time of the largest compression [s].
+    /// Time of the largest compression (s).
     pub t_max_compression: f64,
-    /// Largest leg-force magnitude [N].
+    /// Largest leg-force magnitude (N).
     pub peak_force: f64,
-    /// Leg angle to the horizontal at touchdown [rad].
+    /// Leg angle to the horizontal at touchdown (rad).
     pub touchdown_angle: f64,
 }
 
 impl StanceRecord {
-    /// Contact time t_c [s].
+    /// Contact time t_c (s).
     pub fn contact_time(&self) -> f64 {
         self.t_liftoff - self.t_touchdown
     }
@@ -49,13 +49,13 @@ impl StanceRecord {
 /// An apex (a point of the Poincaré section Σ, §V).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ApexState {
-    /// Apex time [s].
+    /// Apex time (s).
     pub t: f64,
     /// World state (x, ẋ, y, 0).
     pub x: Vector<4>,
     /// Centre-of-mass position at the last touchdown.
     pub touchdown_position: Vec2,
-    /// Floor height [m].
+    /// Floor height (m).
     pub floor: f64,
 }
 
@@ -69,11 +69,11 @@ impl ApexState {
             self.x[3],
         )
     }
-    /// Forward speed ẋ [m/s].
+    /// Forward speed ẋ (m/s).
     pub fn speed(&self) -> f64 {
         self.x[1]
     }
-    /// Absolute apex height above the floor [m].
+    /// Absolute apex height above the floor (m).
     pub fn height(&self) -> f64 {
         self.x[2] - self.floor
     }
@@ -82,7 +82,7 @@ impl ApexState {
 /// A snapshot of the template at one instant (what the node publishes every tick).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
-    /// Time [s].
+    /// Time (s).
     pub t: f64,
     /// Phase.
     pub phase: Phase,
@@ -92,27 +92,27 @@ pub struct Sample {
     pub x: Vector<4>,
     /// Contact point in stance, VBLA foot point in flight.
     pub foot: Vec2,
-    /// Leg length ℓ [m] (ℓ0 in flight).
+    /// Leg length ℓ (m; ℓ0 in flight).
     pub leg_length: f64,
     /// Unit leg direction from foot to centre of mass.
     pub leg_direction: Vec2,
-    /// Compression s [m] (0 in flight).
+    /// Compression s (m; 0 in flight).
     pub compression: f64,
-    /// Compression rate ṡ [m/s] (0 in flight).
+    /// Compression rate ṡ (m/s; 0 in flight).
     pub compression_rate: f64,
-    /// Leg force on the centre of mass [N] (zero in flight).
+    /// Leg force on the centre of mass (N; zero in flight).
     pub force: Vec2,
-    /// Leg stiffness m·ω² [N/m].
+    /// Leg stiffness m·ω² (N/m).
     pub stiffness: f64,
-    /// Instantaneous damping m·ω·ε·(s⁴/δ² − s²) [N·s/m], eq. (15).
+    /// Instantaneous damping m·ω·ε·(s⁴/δ² − s²) (N·s/m), eq. (15).
     pub damping: f64,
-    /// Rest length ℓ0 [m].
+    /// Rest length ℓ0 (m).
     pub rest_length: f64,
-    /// Amplitude δ [m] in force.
+    /// Amplitude δ (m) in force.
     pub amplitude: f64,
-    /// Energy regulation ε [1/m²] in force.
+    /// Energy regulation ε (1/m²) in force.
     pub energy_regulation: f64,
-    /// Forward speed at the last apex [m/s] (NaN before the first).
+    /// Forward speed at the last apex (m/s; NaN before the first).
     pub last_apex_speed: f64,
 }
 

@@ -167,7 +167,7 @@ impl RunningSim {
     pub fn params(&self) -> &RunningParams {
         &self.params
     }
-    /// Current time [s].
+    /// Current time (s).
     pub fn t(&self) -> f64 {
         self.t
     }
@@ -187,7 +187,7 @@ impl RunningSim {
     pub fn stance(&self) -> &StanceRecord {
         &self.stance
     }
-    /// Floor height [m].
+    /// Floor height (m).
     pub fn floor(&self) -> f64 {
         self.floor
     }
@@ -195,7 +195,7 @@ impl RunningSim {
     pub fn touchdown_position(&self) -> Vec2 {
         self.touchdown_position
     }
-    /// Forward speed at the last apex [m/s] (NaN before the first).
+    /// Forward speed at the last apex (m/s; NaN before the first).
     pub fn last_apex_speed(&self) -> f64 {
         self.last_apex_speed
     }
@@ -517,7 +517,7 @@ impl RunningSim {
         Sample::of(self)
     }
 
-    /// Mechanical energy ½m‖v‖² + m·g·y + ½k·s² [J] (conserved when ε = 0).
+    /// Mechanical energy ½m‖v‖² + m·g·y + ½k·s² (J; conserved when ε = 0).
     pub fn energy(&self) -> f64 {
         let p = &self.params;
         let s = self.sample();

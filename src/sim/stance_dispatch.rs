@@ -41,7 +41,8 @@ impl StanceRun<'_> {
 
 /// Integrates the stance to `run.t_cap` or the first guard crossing. On an x86-64 CPU with AVX2
 /// and FMA, in the default build (for any x86-64), the same code runs compiled for those
-/// ([`advance_stance_fused`]): +5 to +11 % strides/s.
+/// ([`advance_stance_fused`]): fused multiply–adds shorten the dependent chain from one stage
+/// to the next, which is what the stance loop waits on.
 pub(super) fn advance_stance(
     ig: &mut DormandPrince853<4>,
     run: &StanceRun,

@@ -26,7 +26,7 @@ pub fn touchdown_guard(params: &RunningParams, x: &Vector<4>, floor: f64) -> f64
     vbla_foot_point(params, x).y - floor
 }
 
-/// Leg angle to the horizontal at touchdown, α_o = −atan2(𝒪_y, 𝒪_x) [rad] (§V-A).
+/// Leg angle to the horizontal at touchdown, α_o = −atan2(𝒪_y, 𝒪_x) (rad; §V-A).
 #[inline]
 pub fn touchdown_angle(params: &RunningParams, vx: f64, vy: f64) -> f64 {
     let o = vbla_direction(params, vx, vy);
@@ -36,11 +36,11 @@ pub fn touchdown_angle(params: &RunningParams, vx: f64, vy: f64) -> f64 {
 /// A ballistic arc from (t0, x0): m·p̈ = −m·g, eq. (14).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Ballistic {
-    /// Start time [s].
+    /// Start time (s).
     pub t0: f64,
     /// State at t0.
     pub x0: Vector<4>,
-    /// Gravity g [m/s²].
+    /// Gravity g (m/s²).
     pub gravity: f64,
 }
 
@@ -49,9 +49,9 @@ pub struct Ballistic {
 pub enum FlightFailure {
     /// The VBLA foot point is at or below the floor when the descent begins.
     NoClearance {
-        /// Time at which the descent begins [s].
+        /// Time at which the descent begins (s).
         t: f64,
-        /// Foot-point height above the floor then [m].
+        /// Foot-point height above the floor then (m).
         foot_height: f64,
     },
     /// The guard could not be evaluated (non-finite state).

@@ -7,19 +7,19 @@ use crate::model::{ModelError, check};
 /// Names are those of the parameter files; ω = √(k/m) and α = g/ω² follow from eq. (11).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct RunningParams {
-    /// Mass m [kg].
+    /// Mass m (kg).
     pub mass: f64,
-    /// Leg rest length ℓ0 [m].
+    /// Leg rest length ℓ0 (m).
     pub leg_length: f64,
-    /// Leg stiffness k = m·ω² [N/m].
+    /// Leg stiffness k = m·ω² (N/m).
     pub stiffness: f64,
-    /// Energy regulation ε [1/m²] (ε = 0: a conservative spring-mass model).
+    /// Energy regulation ε (1/m²; ε = 0: a conservative spring-mass model).
     pub energy_regulation: f64,
-    /// Amplitude parameter δ [m], δ > α.
+    /// Amplitude parameter δ (m), δ > α.
     pub amplitude: f64,
     /// VBLA tuning parameter μ ∈ [0, 1), eq. (13).
     pub vbla_mu: f64,
-    /// Gravity g [m/s²].
+    /// Gravity g (m/s²).
     pub gravity: f64,
 }
 
@@ -113,12 +113,12 @@ impl RunningParams {
         )
     }
 
-    /// Stance frequency ω = √(k/m) [rad/s], eq. (11).
+    /// Stance frequency ω = √(k/m) (rad/s), eq. (11).
     pub fn omega(&self) -> f64 {
         (self.stiffness / self.mass).sqrt()
     }
 
-    /// Acceleration bias α = g/ω² [m], eq. (11).
+    /// Acceleration bias α = g/ω² (m), eq. (11).
     pub fn alpha(&self) -> f64 {
         self.gravity * self.mass / self.stiffness
     }

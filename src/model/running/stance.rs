@@ -11,13 +11,13 @@ use nalgebra::Matrix2;
 /// Leg geometry in stance (§V): ℓ = ‖p − p_χ‖, û = (p − p_χ)/ℓ, s = ℓ0 − ℓ, ṡ = −ûᵀṗ.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LegKinematics {
-    /// Leg length ℓ [m].
+    /// Leg length ℓ (m).
     pub length: f64,
     /// Unit leg direction û, from the foot to the centre of mass.
     pub direction: Vec2,
-    /// Compression s = ℓ0 − ℓ [m].
+    /// Compression s = ℓ0 − ℓ (m).
     pub compression: f64,
-    /// Compression rate ṡ [m/s].
+    /// Compression rate ṡ (m/s).
     pub compression_rate: f64,
 }
 
@@ -48,13 +48,13 @@ fn quartic(delta: f64, s: f64) -> f64 {
     s2 * s2 / (delta * delta) - s2
 }
 
-/// The instantaneous damping of eq. (15), m·ω·ε·(s⁴/δ² − s²) [N·s/m].
+/// The instantaneous damping of eq. (15), m·ω·ε·(s⁴/δ² − s²) (N·s/m).
 #[inline]
 pub fn leg_damping(params: &RunningParams, compression: f64) -> f64 {
     params.mass * params.omega() * params.energy_regulation * quartic(params.amplitude, compression)
 }
 
-/// The magnitude of the leg force along û, eq. (15): m·ω·ε·(s⁴/δ² − s²)·ṡ + m·ω²·s [N].
+/// The magnitude of the leg force along û, eq. (15): m·ω·ε·(s⁴/δ² − s²)·ṡ + m·ω²·s (N).
 #[inline]
 pub fn leg_force(params: &RunningParams, compression: f64, compression_rate: f64) -> f64 {
     leg_damping(params, compression) * compression_rate + params.stiffness * compression
@@ -70,13 +70,13 @@ pub struct Stance<'a> {
     pub params: &'a RunningParams,
     /// Contact point p_χ fixed at touchdown.
     pub foot: Vec2,
-    /// ω·ε = (m·ω·ε)/m, the damping coefficient of eq. (15) per unit mass [1/(m²·s)].
+    /// ω·ε = (m·ω·ε)/m, the damping coefficient of eq. (15) per unit mass (1/(m²·s)).
     damping_per_mass: f64,
-    /// 1/δ² [1/m²].
+    /// 1/δ² (1/m²).
     inv_amplitude2: f64,
-    /// ω² = k/m, the stiffness per unit mass [1/s²].
+    /// ω² = k/m, the stiffness per unit mass (1/s²).
     stiffness_per_mass: f64,
-    /// 1/(2ℓ0), the liftoff guard's scale [1/m].
+    /// 1/(2ℓ0), the liftoff guard's scale (1/m).
     inv_two_leg_length: f64,
 }
 
@@ -107,14 +107,14 @@ impl<'a> Stance<'a> {
     }
 
     /// The leg-force magnitude of eq. (15) divided by m:
-    /// F/m = ω·ε·(s⁴/δ² − s²)·ṡ + ω²·s [m/s²].
+    /// F/m = ω·ε·(s⁴/δ² − s²)·ṡ + ω²·s (m/s²).
     #[inline]
     fn force_per_mass(&self, compression: f64, compression_rate: f64) -> f64 {
         self.damping_per_mass * self.quartic(compression) * compression_rate
             + self.stiffness_per_mass * compression
     }
 
-    /// The leg force vector f on the centre of mass [N].
+    /// The leg force vector f on the centre of mass (N).
     #[inline]
     pub fn force(&self, x: &Vector<4>) -> Vec2 {
         let leg = LegKinematics::new(self.params, &self.foot, x);
@@ -269,7 +269,7 @@ impl Guard<4> for PeakForceGuard<'_> {
 /// Fall guard: the centre of mass reaches the floor (height from positive to non-positive).
 #[derive(Clone, Copy, Debug)]
 pub struct FallGuard {
-    /// Floor height [m].
+    /// Floor height (m).
     pub floor: f64,
 }
 
