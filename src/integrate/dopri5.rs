@@ -55,10 +55,38 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
-/// Dormand–Prince 5(4) integrator state for a system of dimension `N`.
+/// Dormand–Prince 5(4) integrator state for a system of dimension `N`: DOPRI5 with its
+/// 4th-order dense output (Dormand & Prince 1980; Hairer–Nørsett–Wanner I, §II.4–II.6),
+/// stepped through [`DenseIntegrator`].
 ///
 /// After a successful [`step`](Self::step) the solution is at [`t`](Self::t) and the dense
 /// output covers `[t_prev, t]`; after an error the state is unchanged.
+///
+/// # Example
+///
+/// One step of ẋ = −x from x(0) = 1, at a loose tolerance:
+///
+/// ```
+/// use quartic_gait::integrate::{DenseIntegrator, DormandPrince54, Tolerance};
+/// use quartic_gait::math::Vector;
+/// use quartic_gait::model::VectorField;
+///
+/// struct Decay;
+/// impl VectorField<1> for Decay {
+///     fn rhs(&self, _t: f64, x: &Vector<1>) -> Vector<1> {
+///         -x
+///     }
+/// }
+///
+/// let mut ig = DormandPrince54::<1>::new(Tolerance { rtol: 1e-6, atol: 1e-9 });
+/// ig.set_initial_step(0.1);
+/// ig.init(&Decay, 0.0, Vector::<1>::new(1.0));
+/// ig.step(&Decay, 1.0)?;
+/// assert_eq!(ig.last_step(), (0.0, 0.1));
+/// assert!((ig.x()[0] - (-0.1f64).exp()).abs() < 1e-8);
+/// assert!((ig.interpolate(0.05)[0] - (-0.05f64).exp()).abs() < 1e-8);
+/// # Ok::<(), quartic_gait::integrate::IntegrateError>(())
+/// ```
 #[derive(Clone, Debug)]
 pub struct DormandPrince54<const N: usize> {
     tol: Tolerance,

@@ -51,6 +51,38 @@ const MAX_CACHED_GUARDS: usize = 8;
 /// Crossings are searched on (t_prev, t] of each step; the earliest over all guards wins.
 /// Pass `t_end = f64::INFINITY` for the offline mode. Works with any [`DenseIntegrator`]
 /// ([`DormandPrince54`](super::DormandPrince54), [`DormandPrince853`](super::DormandPrince853)).
+///
+/// # Example
+///
+/// x = cos t falls through zero first at t = π/2:
+///
+/// ```
+/// use quartic_gait::integrate::{Advance, DenseIntegrator, DormandPrince853, Tolerance, advance};
+/// use quartic_gait::math::Vector;
+/// use quartic_gait::model::{CrossingDirection, FnGuard, Guard, VectorField};
+///
+/// struct Harmonic;
+/// impl VectorField<2> for Harmonic {
+///     fn rhs(&self, _t: f64, x: &Vector<2>) -> Vector<2> {
+///         Vector::<2>::new(x[1], -x[0])
+///     }
+/// }
+///
+/// let mut ig = DormandPrince853::<2>::new(Tolerance::DEFAULT);
+/// ig.init(&Harmonic, 0.0, Vector::<2>::new(1.0, 0.0));
+/// let x_falls_through_zero = FnGuard {
+///     g: |_t: f64, x: &Vector<2>| x[0],
+///     direction: CrossingDirection::PositiveToNonPositive,
+/// };
+/// let guards = [&x_falls_through_zero as &dyn Guard<2>];
+/// let Advance::Event(c) = advance(&mut ig, &Harmonic, &guards, f64::INFINITY, 1000)? else {
+///     panic!("no crossing");
+/// };
+/// assert_eq!(c.guard, 0);
+/// assert!((c.t - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+/// assert_eq!(ig.t(), c.t); // rewound to the crossing, ready for a reset and `init`
+/// # Ok::<(), quartic_gait::integrate::IntegrateError>(())
+/// ```
 pub fn advance<const N: usize, I: DenseIntegrator<N>, S: VectorField<N>>(
     ig: &mut I,
     sys: &S,
