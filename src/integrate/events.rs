@@ -19,7 +19,8 @@ use crate::model::{Guard, VectorField};
 /// marathon gait) is not seen; a single crossing always is, since the step's ends are exact.
 pub const SCAN_POINTS: usize = 2;
 
-/// A located guard crossing.
+/// A located guard crossing: which guard, when, and the state there (the direction a guard
+/// fires in is [`CrossingDirection`](crate::model::CrossingDirection)).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Crossing<const N: usize> {
     /// Index of the guard in the slice given to [`advance`].

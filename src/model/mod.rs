@@ -35,7 +35,8 @@ pub trait Linearization<const N: usize>: VectorField<N> {
     fn dfdx(&self, t: f64, x: &Vector<N>) -> crate::math::Matrix<N>;
 }
 
-/// The direction in which a guard fires (Drake's `WitnessFunctionDirection`).
+/// The direction in which a guard fires (Drake's `WitnessFunctionDirection`); a crossing
+/// located by the integrator is [`integrate::Crossing`](crate::integrate::Crossing).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CrossingDirection {
     /// From g > 0 to g ≤ 0.
@@ -50,11 +51,9 @@ impl CrossingDirection {
     /// Whether the pair of values (at the start, at the end of an interval) is a crossing.
     pub fn fires(self, before: f64, after: f64) -> bool {
         match self {
-            CrossingDirection::PositiveToNonPositive => before > 0.0 && after <= 0.0,
-            CrossingDirection::NegativeToNonNegative => before < 0.0 && after >= 0.0,
-            CrossingDirection::Either => {
-                (before > 0.0 && after <= 0.0) || (before < 0.0 && after >= 0.0)
-            }
+            Self::PositiveToNonPositive => before > 0.0 && after <= 0.0,
+            Self::NegativeToNonNegative => before < 0.0 && after >= 0.0,
+            Self::Either => (before > 0.0 && after <= 0.0) || (before < 0.0 && after >= 0.0),
         }
     }
 }
