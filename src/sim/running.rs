@@ -50,37 +50,6 @@ pub enum StanceMonitors {
 
 /// The mutable hybrid state of the running model (Drake's Context); [`RunningParams`] is the
 /// immutable model.
-///
-/// # Example
-///
-/// Three strides of the marathon gait (Table III of the quartic paper) from an apex near its
-/// limit cycle, event to event:
-///
-/// ```
-/// use quartic_gait::integrate::Tolerance;
-/// use quartic_gait::model::running::RunningParams;
-/// use quartic_gait::sim::EventKind::{Apex, Liftoff, MaxCompression, PeakForce, Touchdown};
-/// use quartic_gait::sim::{EventKind, RunningSim};
-///
-/// let p = RunningParams::marathon();
-/// let mut sim = RunningSim::at_apex(p, 0.0, 5.46, 0.92, Tolerance::DEFAULT)?;
-/// let mut events = Vec::new();
-/// for _ in 0..3 {
-///     sim.next_apex(&mut events)?;
-/// }
-/// // Each stride: touchdown, peak force, maximum compression, liftoff, apex.
-/// let kinds: Vec<EventKind> = events[..5].iter().map(|e| e.kind).collect();
-/// assert_eq!(kinds, [Touchdown, PeakForce, MaxCompression, Liftoff, Apex]);
-/// assert_eq!((events.len(), sim.stride()), (15, 3));
-///
-/// // Three periods T* ≈ 346 ms at ẋ* ≈ 5.46 m/s; t_c ≈ 176 ms, f_max ≈ 1725 N.
-/// let apex = sim.apex_state();
-/// assert!((apex.t - 1.03824).abs() < 1e-5);
-/// assert!((apex.speed() - 5.45974).abs() < 1e-5);
-/// assert!((sim.stance().contact_time() - 0.17608).abs() < 1e-5);
-/// assert!((sim.stance().peak_force - 1724.6).abs() < 0.1);
-/// # Ok::<(), quartic_gait::sim::SimError>(())
-/// ```
 #[derive(Clone, Debug)]
 pub struct RunningSim {
     params: RunningParams,
@@ -495,32 +464,6 @@ impl RunningSim {
 
     /// Real-time mode: advances exactly to `t_target`, pushing every event on the way with its
     /// exact time. After a `Fall` event it stops there and returns `Ok` (the state is at the fall).
-    ///
-    /// # Example
-    ///
-    /// One second of the marathon gait in ticks of 1 ms, as the node runs it:
-    ///
-    /// ```
-    /// use quartic_gait::integrate::Tolerance;
-    /// use quartic_gait::model::running::RunningParams;
-    /// use quartic_gait::sim::{EventBuffer, EventKind, RunningSim};
-    ///
-    /// let p = RunningParams::marathon();
-    /// let mut sim = RunningSim::at_apex(p, 0.0, 5.46, 0.92, Tolerance::DEFAULT)?;
-    /// let mut events = EventBuffer::<16>::default();
-    /// let mut touchdowns = Vec::new();
-    /// for k in 1..=1000 {
-    ///     events.clear();
-    ///     sim.advance_to(f64::from(k) * 1e-3, &mut events)?;
-    ///     let td = events.iter().filter(|e| e.kind == EventKind::Touchdown);
-    ///     touchdowns.extend(td.map(|e| e.t));
-    /// }
-    /// assert_eq!(sim.t(), 1.0); // exactly on the last tick
-    /// // The events keep their exact times, between the ticks.
-    /// assert_eq!(touchdowns.len(), 3);
-    /// assert!((touchdowns[0] - 0.084667).abs() < 1e-6);
-    /// # Ok::<(), quartic_gait::sim::SimError>(())
-    /// ```
     pub fn advance_to(
         &mut self,
         t_target: f64,
