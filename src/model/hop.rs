@@ -2,20 +2,20 @@
 //! during stance (x ≥ 0, x the leg compression), free fall during flight (x < 0).
 //! State (x, ẋ); x grows downward, so gravity is +ω²α = +g.
 
-use super::{Crossing, Guard, ModelError, VectorField, check};
+use super::{CrossingDirection, Guard, ModelError, VectorField, check};
 use crate::math::Vector;
 use crate::model::oscillator::quartic_energy;
 
 /// Parameters of eqs. (10)–(11).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HopInPlace {
-    /// Stance frequency ω = √(k/m) [1/s].
+    /// Stance frequency ω = √(k/m) (1/s).
     pub omega: f64,
-    /// Energy regulation ε [1/m²].
+    /// Energy regulation ε (1/m²).
     pub epsilon: f64,
-    /// Amplitude parameter δ [m], δ > α.
+    /// Amplitude parameter δ (m), δ > α.
     pub delta: f64,
-    /// Acceleration bias α = g/ω² [m], eq. (11).
+    /// Acceleration bias α = g/ω² (m), eq. (11).
     pub alpha: f64,
 }
 
@@ -79,8 +79,8 @@ impl Guard<2> for HopLiftoff {
     fn value(&self, _t: f64, x: &Vector<2>) -> f64 {
         x[0]
     }
-    fn direction(&self) -> Crossing {
-        Crossing::PositiveToNonPositive
+    fn direction(&self) -> CrossingDirection {
+        CrossingDirection::PositiveToNonPositive
     }
 }
 
@@ -92,7 +92,7 @@ impl Guard<2> for HopTouchdown {
     fn value(&self, _t: f64, x: &Vector<2>) -> f64 {
         x[0]
     }
-    fn direction(&self) -> Crossing {
-        Crossing::NegativeToNonNegative
+    fn direction(&self) -> CrossingDirection {
+        CrossingDirection::NegativeToNonNegative
     }
 }

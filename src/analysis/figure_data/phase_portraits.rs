@@ -3,7 +3,7 @@
 //! amplitude (Fig. 3).
 
 use super::FigureDataError;
-use crate::integrate::{DormandPrince54, Tolerance};
+use crate::integrate::{DenseIntegrator, DormandPrince54, Tolerance};
 use crate::math::Vector;
 use crate::model::VectorField;
 use crate::model::closed_form::{

@@ -4,7 +4,9 @@
 use super::step::{
     ApexReturnMap, SlipError, StepFailure, StepOutcome, apex_energy, liftoff_outcome,
 };
-use crate::integrate::{self, Advance, DormandPrince853, IntegrateError, Tolerance};
+use crate::integrate::{
+    self, Advance, DenseIntegrator, DormandPrince853, IntegrateError, Tolerance,
+};
 use crate::math::Vector;
 use crate::model::slip::{
     Polar, SlipGroundGuard, SlipLiftoffGuard, SlipMaxCompressionGuard, SlipParams, SlipStance,
