@@ -17,6 +17,7 @@ use quartic_gait::ros::msg::geometry_msgs::{
     Point, Pose, PoseWithCovariance, Quaternion, Transform, TransformStamped, Twist,
     TwistWithCovariance, Vector3, Wrench, WrenchStamped,
 };
+use quartic_gait::ros::msg::lifecycle_msgs as lc;
 use quartic_gait::ros::msg::nav_msgs::Odometry;
 use quartic_gait::ros::msg::quartic_gait::{GaitEvent, GaitState};
 use quartic_gait::ros::msg::rosgraph_msgs::Clock;
@@ -256,6 +257,43 @@ fn samples() -> Vec<Sample> {
         }),
         sample(gait_state(&mut g)),
         sample(gait_event(&mut g)),
+        sample(lc::State {
+            id: 3,
+            label: "active".into(),
+        }),
+        sample(lc::Transition {
+            id: 10,
+            label: "on_configure_success".into(),
+        }),
+        sample(lc::TransitionDescription {
+            transition: lc::Transition {
+                id: 1,
+                label: "configure".into(),
+            },
+            start_state: lc::State {
+                id: 1,
+                label: "unconfigured".into(),
+            },
+            goal_state: lc::State {
+                id: 10,
+                label: "configuring".into(),
+            },
+        }),
+        sample(lc::TransitionEvent {
+            timestamp: u64::MAX - 5,
+            transition: lc::Transition {
+                id: 3,
+                label: "activate".into(),
+            },
+            start_state: lc::State {
+                id: 2,
+                label: "inactive".into(),
+            },
+            goal_state: lc::State {
+                id: 13,
+                label: "activating".into(),
+            },
+        }),
     ]
 }
 
