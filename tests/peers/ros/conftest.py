@@ -30,7 +30,7 @@ def pytest_collection_modifyitems(config, items):
         m = item.get_closest_marker("pending")
         if m is not None:
             reason = m.args[0] if m.args else m.kwargs.get("reason", "pending node work")
-            item.add_marker(pytest.mark.xfail(reason=f"pending (issue 12): {reason}", strict=False))
+            item.add_marker(pytest.mark.xfail(reason=f"pending: {reason}", strict=False))
 
 
 @pytest.fixture

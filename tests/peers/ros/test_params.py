@@ -120,7 +120,7 @@ def test_parameter_events_after_a_set(peer):
         assert node.alive(), node.log()
 
 
-@pytest.mark.pending("a model parameter set is accepted only if the model has a limit cycle for "
+@pytest.mark.pending("issue 12: a model parameter set is accepted only if the model has a limit cycle for "
                      "it (energy_regulation 1e300 is accepted today and the node never recovers)")
 def test_parameters_the_model_cannot_run_are_rejected(peer):
     from geometry_msgs.msg import Twist
@@ -155,7 +155,7 @@ def r_vec(x):
     return Vector3(x=float(x), y=0.0, z=0.0)
 
 
-@pytest.mark.pending("world_frame must be a valid frame id of at most 256 characters "
+@pytest.mark.pending("issue 12: world_frame must be a valid frame id of at most 256 characters "
                      "(a 10,000-character one is accepted today)")
 def test_world_frame_must_be_a_valid_frame_id(peer):
     from quartic_gait.msg import GaitState

@@ -3,6 +3,8 @@ levels rcl uses, from start-up on; `--log-level` filters them."""
 
 import time
 
+import pytest
+
 import rosqg as r
 
 INFO, WARN = 20, 30
@@ -43,21 +45,33 @@ def test_rosout_carries_the_node_log_lines_with_its_name(peer):
     assert len(mine) >= 2
 
 
-def test_rosout_name_and_log_level_with_remaps(peer):
-    """A remapped name is the logger name, with the namespace as rcl forms it (ns.name)."""
-    logs = _rosout(peer)
-    name, ns = "gait_probe", "/robot"
-    args = ["--ros-args", "-r", f"__node:={name}", "-r", f"__ns:={ns}", "--log-level", "warn"]
+def _remapped_warning(peer, logs, name, ns, extra=()):
+    from geometry_msgs.msg import Twist, Vector3
+
+    args = ["--ros-args", "-r", f"__node:={name}", "-r", f"__ns:={ns}", *extra]
     with r.NodeProcess(args=args) as node:
         r.wait_until(lambda: (name, ns) in peer.nodes(), 30, what="the remapped node")
-        from geometry_msgs.msg import Twist, Vector3
-
         pub = peer.publisher(Twist, f"{ns}/cmd_vel")
         r.wait_until(lambda: pub.get_subscription_count(), 20, what="the node's cmd_vel reader")
         pub.publish(Twist(linear=Vector3(x=-1.0)))
         warn = r.wait_until(lambda: [m for m in logs.peek() if m.level == WARN and "rejected" in m.msg],
                             10, what="the warning on /rosout")[0]
         assert node.alive(), node.log()
-    # --log-level warn: no INFO line at all.
+    return warn
+
+
+def test_rosout_with_remaps_and_log_level(peer):
+    logs = _rosout(peer)
+    name, ns = "gait_probe", "/robot"
+    warn = _remapped_warning(peer, logs, name, ns, ["--log-level", "warn"])
+    # --log-level warn: no INFO line at all; the remapped name names the lines.
     assert not [m for m in logs.peek() if m.level == INFO and name in m.name]
-    assert warn.name in (r.logger_name(name, ns), name), warn.name
+    assert name in warn.name, warn.name
+
+
+@pytest.mark.pending("found here, beyond issue 12: rcl names the logger of a node "
+                     "in a namespace `ns.name` (robot.gait_probe), the node logs as `gait_probe`")
+def test_rosout_logger_name_in_a_namespace_is_rcls(peer):
+    logs = _rosout(peer)
+    warn = _remapped_warning(peer, logs, "gait_probe", "/robot")
+    assert warn.name == r.logger_name("gait_probe", "/robot") == "robot.gait_probe", warn.name

@@ -1,0 +1,148 @@
+"""The opt-in managed (lifecycle) node, `-p lifecycle:=true`, driven from rclpy through the
+standard lifecycle_msgs services (~/change_state, ~/get_state, ~/get_available_states,
+~/get_available_transitions, ~/get_transition_graph) and watched on ~/transition_event, with the
+REP / design-article semantics: nothing published until `activate`, nothing after `deactivate`,
+`cleanup` back to unconfigured, `shutdown` to finalized, and a clean exit."""
+
+import time
+
+import pytest
+
+import rosqg as r
+
+UNCONFIGURED, INACTIVE, ACTIVE, FINALIZED = 1, 2, 3, 4
+TRANSITION_STATES = {10, 11, 12, 13, 14, 15}  # configuring … errorprocessing
+CONFIGURE, CLEANUP, ACTIVATE, DEACTIVATE = 1, 2, 3, 4
+UNCONFIGURED_SHUTDOWN, INACTIVE_SHUTDOWN, ACTIVE_SHUTDOWN = 5, 6, 7
+# The public transitions of the lifecycle design: id → (start, goal).
+PUBLIC = {
+    CONFIGURE: (UNCONFIGURED, INACTIVE), CLEANUP: (INACTIVE, UNCONFIGURED),
+    ACTIVATE: (INACTIVE, ACTIVE), DEACTIVATE: (ACTIVE, INACTIVE),
+    UNCONFIGURED_SHUTDOWN: (UNCONFIGURED, FINALIZED), INACTIVE_SHUTDOWN: (INACTIVE, FINALIZED),
+    ACTIVE_SHUTDOWN: (ACTIVE, FINALIZED),
+}
+LABELS = {CONFIGURE: "configure", CLEANUP: "cleanup", ACTIVATE: "activate", DEACTIVATE: "deactivate",
+          UNCONFIGURED_SHUTDOWN: "shutdown", INACTIVE_SHUTDOWN: "shutdown", ACTIVE_SHUTDOWN: "shutdown"}
+
+
+class Lifecycle:
+    """`ros2 lifecycle` against one node."""
+
+    def __init__(self, peer, node: str):
+        from lifecycle_msgs import srv
+
+        self.peer, self.node, self.srv = peer, node, srv
+
+    def ready(self, timeout: float):
+        for name, typ in (("change_state", self.srv.ChangeState), ("get_state", self.srv.GetState),
+                          ("get_available_states", self.srv.GetAvailableStates),
+                          ("get_available_transitions", self.srv.GetAvailableTransitions),
+                          ("get_transition_graph", self.srv.GetAvailableTransitions)):
+            assert self.peer.service_available(typ, f"{self.node}/{name}", timeout), name
+
+    def state(self) -> int:
+        return self.peer.call(self.srv.GetState, f"{self.node}/get_state", self.srv.GetState.Request()) \
+            .current_state.id
+
+    def change(self, transition: int) -> bool:
+        from lifecycle_msgs.msg import Transition
+
+        req = self.srv.ChangeState.Request(transition=Transition(id=transition, label=LABELS[transition]))
+        return self.peer.call(self.srv.ChangeState, f"{self.node}/change_state", req).success
+
+    def available_states(self):
+        return self.peer.call(self.srv.GetAvailableStates, f"{self.node}/get_available_states",
+                              self.srv.GetAvailableStates.Request()).available_states
+
+    def available_transitions(self):
+        return self.peer.call(self.srv.GetAvailableTransitions, f"{self.node}/get_available_transitions",
+                              self.srv.GetAvailableTransitions.Request()).available_transitions
+
+    def graph(self):
+        return self.peer.call(self.srv.GetAvailableTransitions, f"{self.node}/get_transition_graph",
+                              self.srv.GetAvailableTransitions.Request()).available_transitions
+
+
+def _quiet(collectors, seconds: float) -> bool:
+    for c in collectors:
+        c.take()
+    time.sleep(seconds)
+    return all(not c.take() for c in collectors)
+
+
+def test_plain_node_has_no_lifecycle_services(peer):
+    from lifecycle_msgs.srv import GetState
+
+    with r.NodeProcess() as node:
+        r.Params(peer).ready()
+        assert not peer.service_available(GetState, f"{r.fqn()}/get_state", 1.0)
+        served = dict(peer.node.get_service_names_and_types_by_node(r.NODE_NAME, "/"))
+        assert f"{r.fqn()}/get_parameters" in served, served
+        assert not [s for s in served if "state" in s or "transition" in s], served
+        assert node.alive(), node.log()
+
+
+@pytest.mark.pending("issue 12: the opt-in lifecycle node (-p lifecycle:=true) does not exist yet "
+                     "(today the parameter is unknown and the node exits with code 2)")
+def test_lifecycle_transitions_from_rclpy(peer):
+    from diagnostic_msgs.msg import DiagnosticArray
+    from geometry_msgs.msg import WrenchStamped
+    from lifecycle_msgs.msg import TransitionEvent
+    from quartic_gait.msg import GaitEvent, GaitState
+
+    states = peer.subscribe(GaitState, "gait_state", r.reliable(5000))
+    forces = peer.subscribe(WrenchStamped, "leg_force", r.reliable(5000))
+    events = peer.subscribe(GaitEvent, "gait_events", r.reliable(1000, transient_local=True))
+    diags = peer.subscribe(DiagnosticArray, "/diagnostics", r.reliable(10))
+    transitions = peer.subscribe(TransitionEvent, f"{r.fqn()}/transition_event", r.reliable(100))
+    quiet = [states, forces, events, diags]
+    with r.NodeProcess(args=["--ros-args", "-p", "lifecycle:=true"]) as node:
+        lc = Lifecycle(peer, r.fqn())
+        time.sleep(0.5)
+        assert node.alive(), f"the node exited: {node.log()[-2000:]}"
+        try:
+            lc.ready(20)
+        except AssertionError:
+            raise AssertionError(f"no lifecycle services; node output:\n{node.log()[-2000:]}")
+        assert lc.state() == UNCONFIGURED
+        ids = {s.id for s in lc.available_states()}
+        assert {UNCONFIGURED, INACTIVE, ACTIVE, FINALIZED} | TRANSITION_STATES <= ids, ids
+        graph = {(t.transition.id, t.start_state.id, t.goal_state.id) for t in lc.graph()}
+        assert {(i, a, b) for i, (a, b) in PUBLIC.items()} <= graph, graph
+        assert {t.transition.id for t in lc.available_transitions()} == {CONFIGURE, UNCONFIGURED_SHUTDOWN}
+        r.wait_until(lambda: len(peer.node.get_publishers_info_by_topic("/gait_state")), 20,
+                     what="the gait_state publisher on the graph")
+        assert _quiet(quiet, 1.5), "published while unconfigured"
+
+        assert not lc.change(ACTIVATE), "activate accepted from unconfigured"
+        assert lc.state() == UNCONFIGURED
+
+        assert lc.change(CONFIGURE) and lc.state() == INACTIVE
+        assert {t.transition.id for t in lc.available_transitions()} == {CLEANUP, ACTIVATE, INACTIVE_SHUTDOWN}
+        assert _quiet(quiet, 1.5), "published while inactive"
+
+        assert lc.change(ACTIVATE) and lc.state() == ACTIVE
+        r.wait_until(lambda: states.count() > 500 and forces.count() > 500, 5, what="data once active")
+        got = states.collect(1.0)
+        assert abs(len(got) - r.RATE_HZ) < 0.05 * r.RATE_HZ, len(got)
+
+        assert lc.change(DEACTIVATE) and lc.state() == INACTIVE
+        time.sleep(0.2)
+        assert _quiet(quiet, 1.5), "published after deactivate"
+        # The loop resumes on a second activate.
+        assert lc.change(ACTIVATE) and lc.state() == ACTIVE
+        r.wait_until(lambda: states.count() > 100, 5, what="data after the second activate")
+        assert lc.change(DEACTIVATE) and lc.change(CLEANUP) and lc.state() == UNCONFIGURED
+        assert lc.change(UNCONFIGURED_SHUTDOWN) and lc.state() == FINALIZED
+        assert lc.available_transitions() == [] or \
+            all(t.start_state.id == FINALIZED for t in lc.available_transitions())
+        time.sleep(0.5)
+        evs = transitions.take()
+        assert node.alive(), node.log()
+        assert node.stop() == 0, node.log()
+
+    # ~/transition_event: every change, in order (with or without the transition states).
+    goals = [e.goal_state.id for e in evs if e.goal_state.id < 10]
+    assert goals == [INACTIVE, ACTIVE, INACTIVE, ACTIVE, INACTIVE, UNCONFIGURED, FINALIZED], \
+        [(e.start_state.label, e.goal_state.label) for e in evs]
+    assert all(e.timestamp > 0 for e in evs)
