@@ -24,11 +24,8 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-# ---- the one place that names the node ----
-# The node's default name. Issue 12 renames the node to "quartic_gait_node" (the name the
-# parameter files, launch files and bag metadata already use): switching is this one edit.
-NODE_NAME = "quartic_gait"
-NAMESPACE = "/"
+# The node's name: the one place is node_name.py (shared with the Cyclone peer test).
+from node_name import NAMESPACE, NODE_NAME, fqn, logger_name  # noqa: E402,F401
 
 ROOT = Path(__file__).resolve().parents[3]
 DOMAIN = int(os.environ.get("QG_ROS_DOMAIN_ID", "78"))
@@ -58,17 +55,6 @@ FLIGHT, STANCE = 0, 1
 MODEL_PARAMETERS = ["mass", "leg_length", "stiffness", "energy_regulation", "amplitude", "vbla_mu", "gravity"]
 NODE_PARAMETERS = ["rate_hz", "world_frame", "use_sim_time", "min_speed", "max_speed",
                    "realtime_priority", "lock_memory", "publish_tf"]
-
-
-def fqn(name: str = NODE_NAME, namespace: str = NAMESPACE) -> str:
-    """Fully qualified node name, as rcl forms it."""
-    return f"{namespace.rstrip('/')}/{name}"
-
-
-def logger_name(name: str = NODE_NAME, namespace: str = NAMESPACE) -> str:
-    """rcl's logger name of a node: the namespace with '.' for '/', then the name."""
-    ns = namespace.strip("/").replace("/", ".")
-    return f"{ns}.{name}" if ns else name
 
 
 # ---- QoS of the peer's endpoints ----
