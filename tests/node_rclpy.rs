@@ -84,7 +84,7 @@ fn rclpy_peer_tests() {
     );
     let install = build.join("install");
     let helpers = format!("{ROOT}/tests/peers/ros");
-    let (pythonpath, ld) = ros_paths(&install, &[helpers.clone()]);
+    let (pythonpath, ld) = ros_paths(&install, std::slice::from_ref(&helpers));
     let usable = Command::new(&python)
         .args([
             "-c",
