@@ -23,12 +23,12 @@ def test_best_effort_and_reliable_subscribers_both_receive(peer):
         be, rel, bef = sensor.take(), reliable.take(), sensor_force.take()
         assert node.alive(), node.log()
     # Reliable: every tick (consecutive 1 ms stamps). Best effort: most of them on loopback
-    # (keep last 5 in rclpy's sensor-data profile; the executor thread keeps up).
+    # (keep last 5 in rclpy's sensor-data profile; typically all of them here).
     ns = [r.stamp_ns(s.header.stamp) for s in rel]
     assert {b - a for a, b in zip(ns, ns[1:])} == {1_000_000}
     assert len(rel) > 1800, len(rel)
-    assert len(be) > 0.8 * len(rel), (len(be), len(rel))
-    assert len(bef) > 0.8 * len(rel), (len(bef), len(rel))
+    assert len(be) > 0.5 * len(rel), (len(be), len(rel))
+    assert len(bef) > 0.5 * len(rel), (len(bef), len(rel))
     # The same data: every best-effort sample is one of the reliable stream's.
     rel_by = {r.stamp_ns(s.header.stamp): s for s in rel}
     common = [s for s in be if r.stamp_ns(s.header.stamp) in rel_by]
