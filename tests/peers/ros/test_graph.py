@@ -14,7 +14,6 @@ PUBLISHED = {
 }
 PUBLISHED_ABSOLUTE = {
     "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
-    "/tf": "tf2_msgs/msg/TFMessage",
     "/rosout": "rcl_interfaces/msg/Log",
     "/parameter_events": "rcl_interfaces/msg/ParameterEvent",
 }
