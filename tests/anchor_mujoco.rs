@@ -148,8 +148,16 @@ fn monopod_runs_on_the_node_through_ros2() {
     let text = std::fs::read_to_string(&report)
         .unwrap_or_else(|e| panic!("no report {} ({e}); exit {status}", report.display()));
     let r: serde_json::Value = serde_json::from_str(&text).expect("report JSON");
-    assert!(status.success(), "run_anchor.py exited {status}: {}", r["error"]);
-    assert_eq!(r["fell"], false, "the robot fell: {} at {}", r["fall_reason"], r["fall_time"]);
+    assert!(
+        status.success(),
+        "run_anchor.py exited {status}: {}",
+        r["error"]
+    );
+    assert_eq!(
+        r["fell"], false,
+        "the robot fell: {} at {}",
+        r["fall_reason"], r["fall_time"]
+    );
     assert!(r["error"].is_null(), "{}", r["error"]);
     assert!(
         num(&r, "sim_seconds") >= SIM_SECONDS - 0.01,
@@ -185,11 +193,20 @@ fn monopod_runs_on_the_node_through_ros2() {
         .iter()
         .position(|s| err(s) <= 0.02)
         .expect("never within 2 % after the step");
-    assert!(settled < 25, "within 2 % only after {} strides", settled + 1);
+    assert!(
+        settled < 25,
+        "within 2 % only after {} strides",
+        settled + 1
+    );
     let worst = after[25..].iter().map(|s| err(s)).fold(0.0, f64::max);
     assert!(worst <= 0.02, "{:.2} % off after 25 strides", 100.0 * worst);
     // The push was applied; the speed is back within 2 % and at the end.
-    assert_eq!(r["parameters"]["scenario"]["pushes"].as_array().map(Vec::len), Some(1));
+    assert_eq!(
+        r["parameters"]["scenario"]["pushes"]
+            .as_array()
+            .map(Vec::len),
+        Some(1)
+    );
     let tail: Vec<&serde_json::Value> = strides
         .iter()
         .filter(|s| num(s, "t_apex") >= PUSH_T)
@@ -200,7 +217,11 @@ fn monopod_runs_on_the_node_through_ros2() {
         .expect("never back within 2 % after the push");
     assert!(back < 30, "back within 2 % only after {} strides", back + 1);
     let last = strides.last().expect("a stride");
-    assert!(err(last) <= 0.02, "last stride {:.2} % off", 100.0 * err(last));
+    assert!(
+        err(last) <= 0.02,
+        "last stride {:.2} % off",
+        100.0 * err(last)
+    );
     // The node never published a non-finite value and kept running.
     for (k, v) in r["outputs"]["non_finite"].as_object().expect("non_finite") {
         assert_eq!(v.as_u64(), Some(0), "non-finite values on {k}");

@@ -14,13 +14,29 @@ use crate::telemetry::IoCounters;
 /// Logs to `/rosout` and stderr (where rcl's console output goes), from any thread.
 pub(crate) struct Logger {
     handle: NodeLoggingHandle,
+    /// rcl's logger name: the namespace with `.` for `/`, then the node's name
+    /// (`/robot` + `quartic_gait_node` → `robot.quartic_gait_node`).
+    name: String,
     min_level: u8,
+}
+
+/// rcl's logger name of the node `base_name` in `namespace`.
+pub(crate) fn logger_name(namespace: &str, base_name: &str) -> String {
+    let ns = namespace.trim_matches('/').replace('/', ".");
+    if ns.is_empty() {
+        base_name.to_owned()
+    } else {
+        format!("{ns}.{base_name}")
+    }
 }
 
 impl Logger {
     pub fn new(node: &ros2_client::Node, min_level: u8) -> Self {
+        let handle = node.logging_handle();
+        let name = logger_name(node.namespace(), handle.base_name());
         Self {
-            handle: node.logging_handle(),
+            handle,
+            name,
             min_level,
         }
     }
@@ -31,11 +47,11 @@ impl Logger {
         if l < self.min_level {
             return;
         }
-        eprintln!("[{}] [{}]: {msg}", level_name(l), self.handle.base_name());
+        eprintln!("[{}] [{}]: {msg}", level_name(l), self.name);
         self.handle.rosout_raw(
             ros2_client::builtin_interfaces::Time::now(),
             level,
-            self.handle.base_name(),
+            &self.name,
             msg,
             file!(),
             "quartic_gait_node",
@@ -120,5 +136,17 @@ impl Rejections {
         self.counters.rejected.fetch_add(1, Ordering::Relaxed);
         self.limiter
             .warn(&format!("rejected {topic} command: {why}"), "rejected");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::logger_name;
+
+    #[test]
+    fn logger_names_are_rcls() {
+        assert_eq!(logger_name("/", "quartic_gait_node"), "quartic_gait_node");
+        assert_eq!(logger_name("/robot", "n"), "robot.n");
+        assert_eq!(logger_name("/a/b/", "n"), "a.b.n");
     }
 }

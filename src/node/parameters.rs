@@ -140,6 +140,14 @@ impl NodeConfig {
     /// start-up and for `ros2 param set`). The error says why.
     pub fn with(&self, name: &str, value: &ParameterValue) -> Result<NodeConfig, String> {
         let mut c = self.clone();
+        c.set_one(name, value)?;
+        c.check()?;
+        Ok(c)
+    }
+
+    /// Sets `name` to `value` (its type and form checked), without checking the whole.
+    fn set_one(&mut self, name: &str, value: &ParameterValue) -> Result<(), String> {
+        let c = self;
         let m = &mut c.model;
         match name {
             "mass" => m.mass = as_f64(name, value)?,
@@ -189,8 +197,7 @@ impl NodeConfig {
             "lifecycle" => c.lifecycle = as_bool(name, value)?,
             _ => return Err(format!("unknown parameter `{name}`")),
         }
-        c.check()?;
-        Ok(c)
+        Ok(())
     }
 
     /// Like [`Self::with`], for a run-time change: read-only parameters must keep their value.
@@ -252,10 +259,38 @@ impl NodeConfig {
     /// parameters need a limit cycle (Newton shooting, well under a millisecond), so that a set
     /// is refused with the reason rather than accepted and then not run.
     pub fn with_runnable(&self, name: &str, value: &ParameterValue) -> Result<NodeConfig, String> {
-        let c = self.with_at_run_time(name, value)?;
+        self.with_all(&[ros2_client::Parameter {
+            name: name.to_owned(),
+            value: value.clone(),
+        }])
+    }
+
+    /// The configuration with every parameter of one set request applied, checked as a whole
+    /// (so parameters that must change together, such as `stiffness` and `amplitude` against
+    /// α = g·m/k, can), with read-only parameters kept and the model runnable (see
+    /// [`Self::with_runnable`]).
+    pub fn with_all(&self, params: &[ros2_client::Parameter]) -> Result<NodeConfig, String> {
+        let mut c = self.clone();
+        for p in params {
+            if READ_ONLY.contains(&p.name.as_str()) {
+                self.with_at_run_time(&p.name, &p.value)?;
+            }
+            c.set_one(&p.name, &p.value)?;
+        }
+        c.check()?;
         if c.model != self.model {
+            let names: Vec<&str> = params.iter().map(|p| p.name.as_str()).collect();
             ResetPoint::limit_cycle(c.model).map_err(|e| {
-                format!("parameter `{name}`: the model has no limit cycle with this value ({e})")
+                let names: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
+                let (what, values) = if names.len() == 1 {
+                    ("parameter", "this value")
+                } else {
+                    ("parameters", "these values")
+                };
+                format!(
+                    "{what} {}: the model has no limit cycle with {values} ({e})",
+                    names.join(", ")
+                )
             })?;
         }
         Ok(c)
@@ -344,6 +379,38 @@ mod tests {
         assert!(
             c.with_runnable("publish_tf", &ParameterValue::Boolean(true))
                 .is_ok()
+        );
+    }
+
+    #[test]
+    fn a_set_is_judged_as_a_whole() {
+        let c = NodeConfig::default();
+        let p = |n: &str, v: f64| ros2_client::Parameter {
+            name: n.into(),
+            value: ParameterValue::Double(v),
+        };
+        // δ = 0.05 alone is below α = g·m/k = 0.0551; with k doubled (α = 0.0276) it is not.
+        assert!(c.with_all(&[p("amplitude", 0.05)]).is_err());
+        let both = c
+            .with_all(&[p("stiffness", 19648.0), p("amplitude", 0.07)])
+            .expect("valid together");
+        assert_eq!(
+            (both.model.stiffness, both.model.amplitude),
+            (19648.0, 0.07)
+        );
+        // One bad member refuses all, and read-only parameters keep their value.
+        assert!(
+            c.with_all(&[p("amplitude", 0.125), p("rate_hz", 500.0)])
+                .is_err_and(|e| e.contains("read-only"))
+        );
+        assert!(
+            c.with_all(&[p("amplitude", 0.125), p("rate_hz", 1000.0)])
+                .is_ok()
+        );
+        assert!(
+            c.with_all(&[p("amplitude", 0.125), p("energy_regulation", 1e300)])
+                .is_err_and(|e| e.contains("`amplitude`, `energy_regulation`")
+                    && e.contains("no limit cycle"))
         );
     }
 

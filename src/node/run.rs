@@ -75,22 +75,29 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
         jobs: job_tx,
     }));
 
+    // Services answer in the request layout of the client's RMW: rmw_cyclonedds_cpp puts the
+    // request id in the payload, rmw_fastrtps_cpp (the default RMW) in the DDS sample info.
+    let layout = ServiceLayout::from_env();
     // Parameters: declared with the start-up values; the same validation for every set.
     let mut options = NodeOptions::new()
         .enable_rosout(true)
-        .start_parameter_services(true);
+        .start_parameter_services(true)
+        .parameter_service_mapping(layout.mapping());
     for (name, value) in config.values() {
         options = options.declare_parameter(name, value);
     }
+    // Every set request is judged as a whole (an atomic set of several parameters is one change
+    // of the configuration) and only what the model can run is accepted; nothing is applied
+    // otherwise, so `get_parameters` always reports what runs.
     let c_val = control.clone();
     let c_set = control.clone();
     options = options
-        .parameter_validator(Box::new(move |name, value| {
-            lock(&c_val).config.with_runnable(name, value).map(|_| ())
+        .parameter_batch_validator(Box::new(move |params| {
+            lock(&c_val).config.with_all(params).map(|_| ())
         }))
-        .parameter_set_action(Box::new(move |name, value| {
+        .parameter_batch_set_action(Box::new(move |params| {
             let mut c = lock(&c_set);
-            let new = c.config.with_runnable(name, value)?;
+            let new = c.config.with_all(params)?;
             c.apply(new);
             Ok(())
         }));
@@ -104,6 +111,7 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
     for w in &startup.warnings {
         log.log(LogLevel::Warn, w);
     }
+    log.log(LogLevel::Info, layout.describe());
 
     let mut factory = TopicFactory {
         node: &mut node,
@@ -116,11 +124,7 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
     let odom_sub = factory.subscription(&topics::MEASURED_ODOM)?;
     let fqn = node.fully_qualified_name();
     let servers = if config.lifecycle {
-        Some(LifecycleServers::create(
-            &mut node,
-            &fqn,
-            ServiceMapping::Enhanced,
-        )?)
+        Some(LifecycleServers::create(&mut node, &fqn, layout.mapping())?)
     } else {
         None
     };
@@ -270,6 +274,47 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
     Ok(engine.summary)
 }
 
+/// The service request layout in force, chosen from `RMW_IMPLEMENTATION` as a ROS 2 process
+/// chooses its RMW.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum ServiceLayout {
+    /// rmw_fastrtps_cpp's (the default): ros2-client's `ServiceMapping::Enhanced`.
+    FastDds,
+    /// rmw_cyclonedds_cpp's: `ServiceMapping::Cyclone`.
+    Cyclone,
+}
+
+impl ServiceLayout {
+    fn from_env() -> Self {
+        Self::of(std::env::var("RMW_IMPLEMENTATION").ok().as_deref())
+    }
+
+    fn of(rmw: Option<&str>) -> Self {
+        match rmw.map(str::trim) {
+            Some("rmw_cyclonedds_cpp") => ServiceLayout::Cyclone,
+            _ => ServiceLayout::FastDds,
+        }
+    }
+
+    fn mapping(self) -> ServiceMapping {
+        match self {
+            ServiceLayout::FastDds => ServiceMapping::Enhanced,
+            ServiceLayout::Cyclone => ServiceMapping::Cyclone,
+        }
+    }
+
+    fn describe(self) -> &'static str {
+        match self {
+            ServiceLayout::FastDds => {
+                "services answer in rmw_fastrtps_cpp's request layout (RMW_IMPLEMENTATION=rmw_cyclonedds_cpp selects Cyclone DDS's)"
+            }
+            ServiceLayout::Cyclone => {
+                "services answer in rmw_cyclonedds_cpp's request layout (from RMW_IMPLEMENTATION)"
+            }
+        }
+    }
+}
+
 /// One `~/change_state` request: the transition, its callback on the engine, the completion,
 /// both published on `~/transition_event`; returns whether it succeeded.
 fn change_state(
@@ -339,4 +384,26 @@ fn change_state(
         ),
     );
     outcome == Outcome::Success
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ServiceLayout;
+
+    #[test]
+    fn the_layout_follows_rmw_implementation() {
+        assert_eq!(ServiceLayout::of(None), ServiceLayout::FastDds);
+        assert_eq!(
+            ServiceLayout::of(Some("rmw_fastrtps_cpp")),
+            ServiceLayout::FastDds
+        );
+        assert_eq!(
+            ServiceLayout::of(Some("rmw_cyclonedds_cpp")),
+            ServiceLayout::Cyclone
+        );
+        assert_eq!(
+            ServiceLayout::of(Some(" rmw_cyclonedds_cpp ")),
+            ServiceLayout::Cyclone
+        );
+    }
 }

@@ -86,9 +86,6 @@ class CycloneService:
         return got[-1]
 
 
-@pytest.mark.pending("issue 12: the node selects the Cyclone request layout from "
-                     "RMW_IMPLEMENTATION=rmw_cyclonedds_cpp (NodeOptions::parameter_service_mapping "
-                     "of the vendored ros2-client; the node's call is not added yet)")
 def test_parameter_services_in_the_cyclone_layout():
     node_fqn = names.fqn()
     peer = q.Peer()

@@ -1,10 +1,9 @@
 """The node's name, in one place for every peer test here (rclpy and Cyclone alike).
 
-Issue 12 renames the node to "quartic_gait_node", the name the parameter files, launch files and
-bag metadata already use: switching the tests is the one edit of NODE_NAME below.
+The node's default name, which the parameter files, launch files and bag metadata use too.
 """
 
-NODE_NAME = "quartic_gait"
+NODE_NAME = "quartic_gait_node"
 NAMESPACE = "/"
 
 

@@ -97,8 +97,6 @@ def test_clock_has_exactly_one_type(peer):
         assert node.alive(), node.log()
 
 
-@pytest.mark.pending("issue 12: the node's default name becomes quartic_gait_node, the name of the "
-                     "parameter files' blocks (today /quartic_gait)")
 def test_default_name_is_the_name_the_parameter_files_use(peer):
     files = [r.ROOT / "params" / "marathon.yaml", r.ROOT / "params" / "table1.yaml"]
     blocks = {b for f in files for b in r.params_file_blocks(f)}

@@ -14,13 +14,18 @@ UNCONFIGURED, INACTIVE, ACTIVE, FINALIZED = 1, 2, 3, 4
 TRANSITION_STATES = {10, 11, 12, 13, 14, 15}  # configuring … errorprocessing
 CONFIGURE, CLEANUP, ACTIVATE, DEACTIVATE = 1, 2, 3, 4
 UNCONFIGURED_SHUTDOWN, INACTIVE_SHUTDOWN, ACTIVE_SHUTDOWN = 5, 6, 7
-# The public transitions of the lifecycle design: id → (start, goal).
+CONFIGURING, CLEANINGUP, SHUTTINGDOWN, ACTIVATING, DEACTIVATING = 10, 11, 12, 13, 14
+# The public transitions as rcl's default state machine registers them (rcl_lifecycle,
+# default_state_machine.c): id → (start, transition state); each transition state then ends in
+# the primary state of the design article by its on_*_success transition.
 PUBLIC = {
-    CONFIGURE: (UNCONFIGURED, INACTIVE), CLEANUP: (INACTIVE, UNCONFIGURED),
-    ACTIVATE: (INACTIVE, ACTIVE), DEACTIVATE: (ACTIVE, INACTIVE),
-    UNCONFIGURED_SHUTDOWN: (UNCONFIGURED, FINALIZED), INACTIVE_SHUTDOWN: (INACTIVE, FINALIZED),
-    ACTIVE_SHUTDOWN: (ACTIVE, FINALIZED),
+    CONFIGURE: (UNCONFIGURED, CONFIGURING), CLEANUP: (INACTIVE, CLEANINGUP),
+    ACTIVATE: (INACTIVE, ACTIVATING), DEACTIVATE: (ACTIVE, DEACTIVATING),
+    UNCONFIGURED_SHUTDOWN: (UNCONFIGURED, SHUTTINGDOWN), INACTIVE_SHUTDOWN: (INACTIVE, SHUTTINGDOWN),
+    ACTIVE_SHUTDOWN: (ACTIVE, SHUTTINGDOWN),
 }
+SUCCESS = {10: (CONFIGURING, INACTIVE), 20: (CLEANINGUP, UNCONFIGURED), 30: (ACTIVATING, ACTIVE),
+           40: (DEACTIVATING, INACTIVE), 50: (SHUTTINGDOWN, FINALIZED)}
 LABELS = {CONFIGURE: "configure", CLEANUP: "cleanup", ACTIVATE: "activate", DEACTIVATE: "deactivate",
           UNCONFIGURED_SHUTDOWN: "shutdown", INACTIVE_SHUTDOWN: "shutdown", ACTIVE_SHUTDOWN: "shutdown"}
 
@@ -82,8 +87,6 @@ def test_plain_node_has_no_lifecycle_services(peer):
         assert node.alive(), node.log()
 
 
-@pytest.mark.pending("issue 12: the opt-in lifecycle node (-p lifecycle:=true) does not exist yet "
-                     "(today the parameter is unknown and the node exits with code 2)")
 def test_lifecycle_transitions_from_rclpy(peer):
     from diagnostic_msgs.msg import DiagnosticArray
     from geometry_msgs.msg import WrenchStamped
@@ -109,6 +112,7 @@ def test_lifecycle_transitions_from_rclpy(peer):
         assert {UNCONFIGURED, INACTIVE, ACTIVE, FINALIZED} | TRANSITION_STATES <= ids, ids
         graph = {(t.transition.id, t.start_state.id, t.goal_state.id) for t in lc.graph()}
         assert {(i, a, b) for i, (a, b) in PUBLIC.items()} <= graph, graph
+        assert {(i, a, b) for i, (a, b) in SUCCESS.items()} <= graph, graph
         assert {t.transition.id for t in lc.available_transitions()} == {CONFIGURE, UNCONFIGURED_SHUTDOWN}
         r.wait_until(lambda: len(peer.node.get_publishers_info_by_topic("/gait_state")), 20,
                      what="the gait_state publisher on the graph")

@@ -90,6 +90,17 @@ def test_set_atomically_is_all_or_nothing(peer):
         res = p.set_atomically(amplitude=0.13, min_speed=1.0)
         assert res.successful, res
         assert p.get("amplitude", "min_speed")[0] == [0.13, 1.0]
+        # Judged as a whole: δ = 0.05 m is below α = g·m/k alone (0.0551 m) but not with k doubled
+        # (0.0276 m), so the pair is accepted where either alone would not be.
+        alone = p.set(amplitude=0.05)[0]
+        assert not alone.successful and "α" in alone.reason, alone
+        res = p.set_atomically(stiffness=2 * r.STIFFNESS, amplitude=0.07)
+        assert res.successful, res
+        assert p.get("stiffness", "amplitude")[0] == [2 * r.STIFFNESS, 0.07]
+        # A pair the model cannot run (no limit cycle) applies neither.
+        res = p.set_atomically(amplitude=0.125, energy_regulation=1e300)
+        assert not res.successful and "no limit cycle" in res.reason, res
+        assert p.get("amplitude", "energy_regulation")[0] == [0.07, r.EPSILON]
         assert node.alive(), node.log()
 
 
@@ -120,8 +131,6 @@ def test_parameter_events_after_a_set(peer):
         assert node.alive(), node.log()
 
 
-@pytest.mark.pending("issue 12: a model parameter set is accepted only if the model has a limit cycle for "
-                     "it (energy_regulation 1e300 is accepted today and the node never recovers)")
 def test_parameters_the_model_cannot_run_are_rejected(peer):
     from geometry_msgs.msg import Twist
     from quartic_gait.msg import GaitState
@@ -155,8 +164,6 @@ def r_vec(x):
     return Vector3(x=float(x), y=0.0, z=0.0)
 
 
-@pytest.mark.pending("issue 12: world_frame must be a valid frame id of at most 256 characters "
-                     "(a 10,000-character one is accepted today)")
 def test_world_frame_must_be_a_valid_frame_id(peer):
     from quartic_gait.msg import GaitState
 

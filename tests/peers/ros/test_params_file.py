@@ -58,8 +58,6 @@ def test_params_file_wildcard_block_applies(peer):
             assert node.alive(), node.log()
 
 
-@pytest.mark.pending("issue 12: params/marathon.yaml (block quartic_gait_node) applies to the node "
-                     "under its default name; today the node is /quartic_gait and ignores it")
 def test_params_file_applied_under_the_default_name(peer):
     from quartic_gait.msg import GaitState
 
@@ -76,8 +74,6 @@ def test_params_file_applied_under_the_default_name(peer):
             assert node.alive(), node.log()
 
 
-@pytest.mark.pending("issue 12: a parameter file with no block for the node warns, naming the "
-                     "blocks it has (today: silently ignored)")
 def test_params_file_without_a_block_for_the_node_warns(peer):
     from rcl_interfaces.msg import Log
 

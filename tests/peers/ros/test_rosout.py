@@ -69,8 +69,6 @@ def test_rosout_with_remaps_and_log_level(peer):
     assert name in warn.name, warn.name
 
 
-@pytest.mark.pending("found here, beyond issue 12: rcl names the logger of a node "
-                     "in a namespace `ns.name` (robot.gait_probe), the node logs as `gait_probe`")
 def test_rosout_logger_name_in_a_namespace_is_rcls(peer):
     logs = _rosout(peer)
     warn = _remapped_warning(peer, logs, "gait_probe", "/robot")
