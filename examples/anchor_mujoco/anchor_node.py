@@ -506,7 +506,9 @@ def _run(cfg: AnchorConfig, io: RosIO, log) -> dict:
                         contact_time=(cur["lo"] - cur["td"]) if cur["lo"] and cur["td"]
                         else None,
                         peak_leg_force=cur["peak"], pitch_max_deg=math.degrees(cur["pitch"]),
-                        t_touchdown=cur["td"], delta=params.amplitude,
+                        t_touchdown=cur["td"],
+                        # δ the stance ran on: the template's, latched at the robot's touchdown.
+                        delta=ctrl.latched.amplitude if ctrl.latched else None,
                         floor_estimate=ctrl.floor))
                 cur = dict(t0=t, peak=0.0, pitch=0.0, td=None, lo=None)
                 if pending_pushes and t >= pending_pushes[0][0]:
