@@ -148,8 +148,16 @@ fn monopod_runs_on_the_node_through_ros2() {
     let text = std::fs::read_to_string(&report)
         .unwrap_or_else(|e| panic!("no report {} ({e}); exit {status}", report.display()));
     let r: serde_json::Value = serde_json::from_str(&text).expect("report JSON");
-    assert!(status.success(), "run_anchor.py exited {status}: {}", r["error"]);
-    assert_eq!(r["fell"], false, "the robot fell: {} at {}", r["fall_reason"], r["fall_time"]);
+    assert!(
+        status.success(),
+        "run_anchor.py exited {status}: {}",
+        r["error"]
+    );
+    assert_eq!(
+        r["fell"], false,
+        "the robot fell: {} at {}",
+        r["fall_reason"], r["fall_time"]
+    );
     assert!(r["error"].is_null(), "{}", r["error"]);
     assert!(
         num(&r, "sim_seconds") >= SIM_SECONDS - 0.01,
@@ -174,7 +182,7 @@ fn monopod_runs_on_the_node_through_ros2() {
         }
     }
     // The speed step: within 2 % of the command within 25 strides, and it stays there until
-    // the push.
+    // the push (the strides out of the band are all among the first 25).
     let after: Vec<&serde_json::Value> = strides
         .iter()
         .filter(|s| num(s, "t_apex") >= STEP_T && num(s, "t_apex") < PUSH_T)
@@ -183,24 +191,48 @@ fn monopod_runs_on_the_node_through_ros2() {
     assert!(after.iter().all(|s| num(s, "commanded_speed") == STEP_V));
     let settled = after
         .iter()
-        .position(|s| err(s) <= 0.02)
-        .expect("never within 2 % after the step");
-    assert!(settled < 25, "within 2 % only after {} strides", settled + 1);
-    let worst = after[25..].iter().map(|s| err(s)).fold(0.0, f64::max);
-    assert!(worst <= 0.02, "{:.2} % off after 25 strides", 100.0 * worst);
-    // The push was applied; the speed is back within 2 % and at the end.
-    assert_eq!(r["parameters"]["scenario"]["pushes"].as_array().map(Vec::len), Some(1));
+        .rposition(|s| err(s) > 0.02)
+        .map_or(0, |i| i + 1);
+    assert!(
+        settled <= 25,
+        "apex speed still {:.2} % off the command {} strides after the step",
+        100.0 * err(after[settled - 1]),
+        settled
+    );
+    // The push was applied (it moved the speed by more than 1 %) and the speed is back within
+    // 2 % within 30 strides, to the end.
+    assert_eq!(
+        r["parameters"]["scenario"]["pushes"]
+            .as_array()
+            .map(Vec::len),
+        Some(1)
+    );
     let tail: Vec<&serde_json::Value> = strides
         .iter()
         .filter(|s| num(s, "t_apex") >= PUSH_T)
         .collect();
+    let largest = tail.iter().map(|s| err(s)).fold(0.0, f64::max);
+    assert!(
+        largest > 0.01,
+        "the push did not move the speed ({:.2} %)",
+        100.0 * largest
+    );
     let back = tail
         .iter()
-        .position(|s| err(s) <= 0.02)
-        .expect("never back within 2 % after the push");
-    assert!(back < 30, "back within 2 % only after {} strides", back + 1);
+        .rposition(|s| err(s) > 0.02)
+        .map_or(0, |i| i + 1);
+    assert!(
+        back <= 30 && back < tail.len(),
+        "apex speed still {:.2} % off {} strides after the push",
+        100.0 * largest,
+        back
+    );
     let last = strides.last().expect("a stride");
-    assert!(err(last) <= 0.02, "last stride {:.2} % off", 100.0 * err(last));
+    assert!(
+        err(last) <= 0.02,
+        "last stride {:.2} % off",
+        100.0 * err(last)
+    );
     // The node never published a non-finite value and kept running.
     for (k, v) in r["outputs"]["non_finite"].as_object().expect("non_finite") {
         assert_eq!(v.as_u64(), Some(0), "non-finite values on {k}");
