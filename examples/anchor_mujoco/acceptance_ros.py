@@ -110,12 +110,13 @@ def write_summary(rows: dict, path: str):
             continue
         d = r["node_diagnostics"]
         nf = sum(r["outputs"]["non_finite"].values())
+        got = sum(r["outputs"]["received"][k]
+                  for k in ("gait_state", "gait_events", "leg_force", "com_odom"))
         L.append(f"| {n} | {b['sent']['nan']}, {b['sent']['stale']}, {b['sent']['frame']} | "
                  f"{d.get('measured_rejected_non_finite')}, {d.get('measured_rejected_stale')}, "
                  f"{d.get('measured_rejected_wrong_frame')} | "
                  f"{r['outputs']['received']['rosout_warn']} | {nf} of "
-                 f"{sum(r['outputs']['received'][k] for k in ('gait_state', 'gait_events', 'leg_force', 'com_odom'))}"
-                 f" messages | {r['node']['alive_at_end']} | {r['fell']} |")
+                 f"{got} messages | {r['node']['alive_at_end']} | {r['fell']} |")
     with open(path, "w") as f:
         f.write("\n".join(L) + "\n")
     print("\n".join(L))

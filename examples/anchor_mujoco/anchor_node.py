@@ -113,7 +113,6 @@ class RosIO:
         import rclpy
         from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
         from rclpy.signals import SignalHandlerOptions
-        from builtin_interfaces.msg import Time  # noqa: F401  (type support loads early)
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import Twist, WrenchStamped
         from nav_msgs.msg import Odometry
@@ -579,12 +578,13 @@ def _run(cfg: AnchorConfig, io: RosIO, log) -> dict:
                 io.publish_odom(stamp, frame, x, z, vx, vz)
                 io.publish_clock(ns)
 
-            # ---- pacing and the side topics (every 10 ms of sim time)
-            if k % 20 == 0:
+            # ---- pacing (every millisecond of sim time: /clock goes out evenly, not in bursts
+            # the node would have to catch up on) and the side topics (every 50 ms of wall time)
+            if (k + 1) % odom_every == 0:
                 now = time.perf_counter()
                 if R > 0.0:
                     ahead = t_new / R - (now - wall0)
-                    if ahead > 0.0005:
+                    if ahead > 0.0002:
                         time.sleep(ahead)
                     else:
                         behind_max = max(behind_max, -ahead * R)

@@ -40,7 +40,7 @@ def _on_signal(_sig, _frm):
 
 
 def typestore_with(msg_dir: str):
-    """The rosbags Jazzy type store plus the ``.msg`` files of ``msg_dir`` (package quartic_gait)."""
+    """The rosbags Jazzy type store plus the ``.msg`` files of ``msg_dir`` (quartic_gait/msg)."""
     from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
     store = get_typestore(Stores.ROS2_JAZZY)

@@ -15,7 +15,7 @@ from controller import (AnchorController, ForceReference, RobotState,  # noqa: E
                         StrideParams, predict_touchdown, vbla_angle)
 from offline_trial import (TrialConfig, build_model, delta_for_stride,  # noqa: E402
                            floor_height, floor_profile, run_trial)
-from template import TemplateParams, fixed_point, next_apex  # noqa: E402
+from template import TemplateParams, fixed_point  # noqa: E402
 
 MARATHON = TemplateParams()
 
