@@ -133,7 +133,9 @@ class RosIO:
         # still writes what it measured.
         domain = cfg.domain_id if cfg.domain_id is not None else \
             int(os.environ.get("ROS_DOMAIN_ID", "0"))
-        rclpy.init(context=self.context, domain_id=domain,
+        # args=[]: rcl would otherwise read this script's argv, where run_anchor.py's
+        # `--node-param NAME:=VALUE` look like remap rules for the anchor itself.
+        rclpy.init(args=[], context=self.context, domain_id=domain,
                    signal_handler_options=SignalHandlerOptions.NO)
         self.node = rclpy.create_node(node_name, context=self.context,
                                       start_parameter_services=False)
@@ -338,8 +340,11 @@ def _run(cfg: AnchorConfig, io: RosIO, log) -> dict:
         if first is None and time.monotonic() > end:
             raise NodeSilent("no gait_state after the first /clock (use_sim_time:=true?)")
     if first.stamp_ns != T0_NS:
-        log(f"warning: first gait_state stamped {first.stamp_ns - T0_NS} ns after the first "
-            "/clock")
+        # The node's loop starts at its first /clock: any other stamp means it does not follow
+        # this clock (no use_sim_time) or has run before (its origin is an older /clock).
+        raise NodeSilent(f"the first gait_state is stamped {(first.stamp_ns - T0_NS) * 1e-9:+.3f}"
+                         " s from this anchor's first /clock: start a fresh node with "
+                         "use_sim_time:=true for each run")
     params = stride_params_of(first)
     x0, z0, vx0, vz0 = first.com_x, first.com_z, first.vel_x, first.vel_z
     initial = dict(x=x0, z=z0, vx=vx0, vz=vz0, phase=int(first.phase),

@@ -79,7 +79,7 @@ def main(argv=None) -> int:
 
     store = typestore_with(a.msg_dir)
     ctx = rclpy.Context()
-    rclpy.init(context=ctx, signal_handler_options=SignalHandlerOptions.NO)
+    rclpy.init(args=[], context=ctx, signal_handler_options=SignalHandlerOptions.NO)
     node = rclpy.create_node("anchor_bag_recorder", context=ctx, start_parameter_services=False,
                              enable_rosout=False)
     writer = Writer(a.out, version=9, storage_plugin=StoragePlugin.MCAP)

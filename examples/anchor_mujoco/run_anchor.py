@@ -141,7 +141,8 @@ def stop_process(p: subprocess.Popen, grace: float = 5.0) -> int | None:
     return p.returncode
 
 
-def node_command(a, feedback: str) -> list[str]:
+def node_command(a, feedback: str) -> tuple[list[str], dict]:
+    """The node's command line and its parameters (``--node-param`` overrides the defaults)."""
     params = dict(DEFAULT_NODE_PARAMS, feedback=feedback)
     for item in a.node_param:
         k, _, v = item.partition(":=")
@@ -151,7 +152,7 @@ def node_command(a, feedback: str) -> list[str]:
     cmd = [a.node_bin, "--ros-args"]
     for k, v in params.items():
         cmd += ["-p", f"{k}:={v}"]
-    return cmd
+    return cmd, params
 
 
 def build_report(a, feedback: str, node_cmd, raw: dict, node_info: dict) -> dict:
@@ -258,7 +259,8 @@ def inner(a) -> int:
     out_dir = os.path.dirname(os.path.abspath(a.report))
     os.makedirs(out_dir, exist_ok=True)
     node_log = os.path.splitext(os.path.abspath(a.report))[0] + ".node.log"
-    node_cmd = node_command(a, feedback)
+    node_cmd, node_params = node_command(a, feedback)
+    feedback = node_params["feedback"]
     env = dict(os.environ, ROS_DOMAIN_ID=str(a.domain_id))
     log = (lambda *_: None) if a.quiet else (lambda m: print(m, flush=True))
 
