@@ -29,7 +29,6 @@ import dataclasses
 import json
 import math
 import os
-import shutil
 import subprocess
 import sys
 import time
@@ -231,7 +230,6 @@ def run_trial(cfg: TrialConfig) -> dict:
     segs = floor_profile(cfg.steps)
     sensors = Sensors(model)
     torso = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "torso")
-    m_total = float(model.body_subtreemass[torso])
 
     # Release at the template's apex state of the commanded gait: CoM at (0, h*), speed v*,
     # leg at rest length along the VBLA direction, torso upright.
