@@ -113,7 +113,6 @@ class RosIO:
         import rclpy
         from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
         from rclpy.signals import SignalHandlerOptions
-        from builtin_interfaces.msg import Time  # noqa: F401  (type support loads early)
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import Twist, WrenchStamped
         from nav_msgs.msg import Odometry
@@ -134,7 +133,9 @@ class RosIO:
         # still writes what it measured.
         domain = cfg.domain_id if cfg.domain_id is not None else \
             int(os.environ.get("ROS_DOMAIN_ID", "0"))
-        rclpy.init(context=self.context, domain_id=domain,
+        # args=[]: rcl would otherwise read this script's argv, where run_anchor.py's
+        # `--node-param NAME:=VALUE` look like remap rules for the anchor itself.
+        rclpy.init(args=[], context=self.context, domain_id=domain,
                    signal_handler_options=SignalHandlerOptions.NO)
         self.node = rclpy.create_node(node_name, context=self.context,
                                       start_parameter_services=False)
@@ -339,8 +340,11 @@ def _run(cfg: AnchorConfig, io: RosIO, log) -> dict:
         if first is None and time.monotonic() > end:
             raise NodeSilent("no gait_state after the first /clock (use_sim_time:=true?)")
     if first.stamp_ns != T0_NS:
-        log(f"warning: first gait_state stamped {first.stamp_ns - T0_NS} ns after the first "
-            "/clock")
+        # The node's loop starts at its first /clock: any other stamp means it does not follow
+        # this clock (no use_sim_time) or has run before (its origin is an older /clock).
+        raise NodeSilent(f"the first gait_state is stamped {(first.stamp_ns - T0_NS) * 1e-9:+.3f}"
+                         " s from this anchor's first /clock: start a fresh node with "
+                         "use_sim_time:=true for each run")
     params = stride_params_of(first)
     x0, z0, vx0, vz0 = first.com_x, first.com_z, first.vel_x, first.vel_z
     initial = dict(x=x0, z=z0, vx=vx0, vz=vz0, phase=int(first.phase),
@@ -506,7 +510,9 @@ def _run(cfg: AnchorConfig, io: RosIO, log) -> dict:
                         contact_time=(cur["lo"] - cur["td"]) if cur["lo"] and cur["td"]
                         else None,
                         peak_leg_force=cur["peak"], pitch_max_deg=math.degrees(cur["pitch"]),
-                        t_touchdown=cur["td"], delta=params.amplitude,
+                        t_touchdown=cur["td"],
+                        # δ the stance ran on: the template's, latched at the robot's touchdown.
+                        delta=ctrl.latched.amplitude if ctrl.latched else None,
                         floor_estimate=ctrl.floor))
                 cur = dict(t0=t, peak=0.0, pitch=0.0, td=None, lo=None)
                 if pending_pushes and t >= pending_pushes[0][0]:
@@ -577,12 +583,13 @@ def _run(cfg: AnchorConfig, io: RosIO, log) -> dict:
                 io.publish_odom(stamp, frame, x, z, vx, vz)
                 io.publish_clock(ns)
 
-            # ---- pacing and the side topics (every 10 ms of sim time)
-            if k % 20 == 0:
+            # ---- pacing (every millisecond of sim time: /clock goes out evenly, not in bursts
+            # the node would have to catch up on) and the side topics (every 50 ms of wall time)
+            if (k + 1) % odom_every == 0:
                 now = time.perf_counter()
                 if R > 0.0:
                     ahead = t_new / R - (now - wall0)
-                    if ahead > 0.0005:
+                    if ahead > 0.0002:
                         time.sleep(ahead)
                     else:
                         behind_max = max(behind_max, -ahead * R)

@@ -40,7 +40,7 @@ def _on_signal(_sig, _frm):
 
 
 def typestore_with(msg_dir: str):
-    """The rosbags Jazzy type store plus the ``.msg`` files of ``msg_dir`` (package quartic_gait)."""
+    """The rosbags Jazzy type store plus the ``.msg`` files of ``msg_dir`` (quartic_gait/msg)."""
     from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
     store = get_typestore(Stores.ROS2_JAZZY)
@@ -79,7 +79,7 @@ def main(argv=None) -> int:
 
     store = typestore_with(a.msg_dir)
     ctx = rclpy.Context()
-    rclpy.init(context=ctx, signal_handler_options=SignalHandlerOptions.NO)
+    rclpy.init(args=[], context=ctx, signal_handler_options=SignalHandlerOptions.NO)
     node = rclpy.create_node("anchor_bag_recorder", context=ctx, start_parameter_services=False,
                              enable_rosout=False)
     writer = Writer(a.out, version=9, storage_plugin=StoragePlugin.MCAP)
