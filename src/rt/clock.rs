@@ -75,16 +75,22 @@ impl Clock for SteadyClock {
 /// Simulated time: the latest `/clock` value, written by the I/O side into a shared atomic.
 ///
 /// The origin is the first value received (shared with the feed, so the I/O side stamps with
-/// the same origin); the loop polls every [`SimClock::POLL_NS`].
+/// the same origin). The loop thread parks while it waits and each new `/clock` value unparks
+/// it, so in lock-step with a simulator a tick follows its clock message at once instead of at
+/// the next poll.
 #[derive(Debug)]
 pub struct SimClock {
     shared: Arc<SimShared>,
+    registered: bool,
 }
 
 #[derive(Debug)]
 struct SimShared {
     latest: AtomicI64,
     origin: AtomicI64,
+    /// The loop thread that waits on this clock (registered at its first wait, so the loop
+    /// takes this lock once per start, never per tick).
+    waiter: std::sync::Mutex<Option<std::thread::Thread>>,
 }
 
 /// The writer's handle of a [`SimClock`]: stores each received `/clock` time [ns].
@@ -101,6 +107,10 @@ impl SimClockFeed {
             .origin
             .compare_exchange(UNSET, ns, Ordering::AcqRel, Ordering::Acquire);
         self.0.latest.store(ns, Ordering::Release);
+        let waiter = self.0.waiter.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(t) = waiter.as_ref() {
+            t.unpark();
+        }
     }
 
     /// The latest simulated time received [ns since the ROS epoch], if any.
@@ -127,23 +137,23 @@ impl SimClockFeed {
     pub fn clock(&self) -> SimClock {
         SimClock {
             shared: self.0.clone(),
+            registered: false,
         }
     }
 }
 
 impl SimClock {
-    /// Poll period of the wait [ns].
-    pub const POLL_NS: i64 = 100_000;
-
     /// A simulated clock and the feed that the `/clock` subscriber writes.
     pub fn new() -> (Self, SimClockFeed) {
         let shared = Arc::new(SimShared {
             latest: AtomicI64::new(UNSET),
             origin: AtomicI64::new(UNSET),
+            waiter: std::sync::Mutex::new(None),
         });
         (
             Self {
                 shared: shared.clone(),
+                registered: false,
             },
             SimClockFeed(shared),
         )
@@ -161,18 +171,25 @@ impl Clock for SimClock {
     }
 
     fn wait_until(&mut self, deadline_ns: i64) -> Option<i64> {
-        let mut waited = 0;
+        if !self.registered {
+            let mut waiter = self.shared.waiter.lock().unwrap_or_else(|e| e.into_inner());
+            *waiter = Some(std::thread::current());
+            self.registered = true;
+        }
+        let start = std::time::Instant::now();
+        let limit = std::time::Duration::from_nanos(MAX_WAIT_NS as u64);
         loop {
             if let Some(now) = self.now_ns()
                 && now >= deadline_ns
             {
                 return Some(now);
             }
-            if waited >= MAX_WAIT_NS {
+            let waited = start.elapsed();
+            if waited >= limit {
                 return self.now_ns();
             }
-            std::thread::sleep(std::time::Duration::from_nanos(Self::POLL_NS as u64));
-            waited += Self::POLL_NS;
+            // An unpark that came before the park is kept, so no clock value is missed.
+            std::thread::park_timeout(limit - waited);
         }
     }
 }
@@ -210,6 +227,37 @@ mod tests {
         feed.set(9_000_000_000);
         feed.rebase(1_000_000);
         assert_eq!(feed.clock().now_ns(), Some(1_000_000));
+    }
+
+    #[test]
+    fn a_waiting_loop_wakes_on_each_clock_value() {
+        let (mut c, feed) = SimClock::new();
+        feed.set(1_000_000_000);
+        let waiter = std::thread::spawn(move || {
+            // As the loop does: wait again until the clock has reached the deadline (a wait may
+            // end early, at MAX_WAIT_NS); each new value wakes it.
+            (1..=20)
+                .map(|k| {
+                    loop {
+                        if let Some(n) = c.wait_until(k * 1_000_000)
+                            && n >= k * 1_000_000
+                        {
+                            break Some(n);
+                        }
+                    }
+                })
+                .collect::<Vec<_>>()
+        });
+        let mut got = Vec::new();
+        for k in 1..=20 {
+            std::thread::sleep(std::time::Duration::from_millis(1));
+            feed.set(1_000_000_000 + k * 1_000_000);
+        }
+        got.extend(waiter.join().unwrap());
+        for (k, now) in got.into_iter().enumerate() {
+            let k = k as i64 + 1;
+            assert!(now.is_some_and(|n| n >= k * 1_000_000), "{k}: {now:?}");
+        }
     }
 
     #[test]

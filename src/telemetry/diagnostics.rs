@@ -63,6 +63,8 @@ pub struct LoopDiagnostics {
     pub resyncs: u64,
     /// Size of the last resync's position correction (m).
     pub resync_correction: f64,
+    /// With simulated time: simulated seconds per wall-clock second over the window.
+    pub realtime_factor: Option<f64>,
 }
 
 /// The `/diagnostics` message: one status `"<hardware_id>: loop"`, WARN if the achieved rate
@@ -108,6 +110,9 @@ pub fn diagnostics_message(stamp: Time, hardware_id: &str, d: &LoopDiagnostics) 
         kv("regulated_strides", d.regulated_strides.to_string()),
         kv("publish_errors", d.publish_errors.to_string()),
     ];
+    if let Some(f) = d.realtime_factor {
+        values.push(kv("realtime_factor", format!("{f:.3}")));
+    }
     if !d.feedback.is_empty() {
         values.extend([
             kv("feedback", d.feedback.into()),

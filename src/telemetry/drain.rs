@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 use super::convert::{event_message, finite_or_zero, tf_message, tick_messages};
 use super::diagnostics::{LoopDiagnostics, Timing, diagnostics_message};
 use super::sink::{TelemetrySink, TickMessages, Withheld};
-use super::{IoCounters, Stamp, Timebase};
+use super::{IoCounters, Stamp, StampOrigin, Timebase};
 use crate::ros::msg::std_msgs::Header;
 use crate::rt::{EventRecord, FeedbackMode, RtStats, TickRecord};
 
@@ -69,6 +69,9 @@ enum Window {
         timing: Box<Timing>,
         start: Instant,
         next: Instant,
+        /// Loop times of the window's first and last tick: with simulated time the rate is
+        /// ticks per simulated second (wall time then only paces the window).
+        span: Option<(f64, f64)>,
     },
     /// Every second of loop time; ticks counted after the window's start.
     Offline { ticks: u64, start: f64, next: f64 },
@@ -109,6 +112,7 @@ impl Drain {
                     timing: Box::new(timing),
                     start: now,
                     next: now + Duration::from_secs(1),
+                    span: None,
                 },
                 Timing::new(),
             ),
@@ -209,7 +213,9 @@ impl Drain {
     /// Bookkeeping of one drained tick: contiguity, the run's span, the window.
     fn account(&mut self, r: &TickRecord) {
         match &mut self.window {
-            Window::Live { timing, .. } => {
+            Window::Live { timing, span, .. } => {
+                let t = r.sample.t;
+                *span = Some(span.map_or((t, t), |(t0, _)| (t0, t)));
                 let now = Instant::now();
                 if let Some((k, _)) = self.last {
                     self.contiguous &= r.k == k + 1 || RtStats::get(&self.stats.sample_drops) > 0;
@@ -271,13 +277,29 @@ impl Drain {
                 timing,
                 start,
                 next,
+                span,
             } => {
                 let elapsed = start.elapsed().as_secs_f64();
-                d.rate_hz_achieved = if elapsed > 0.0 {
-                    timing.ticks as f64 / elapsed
+                let simulated = matches!(self.timebase, Timebase::Live(StampOrigin::Sim(_)));
+                // Simulated time: ticks per simulated second of the window (each tick stands for
+                // 1/rate_hz of it), and how fast simulated time ran against the wall clock.
+                let sim_span = span
+                    .take()
+                    .map(|(t0, t1)| t1 - t0 + 1.0 / self.rate_hz)
+                    .unwrap_or(0.0);
+                let denominator = if simulated { sim_span } else { elapsed };
+                d.rate_hz_achieved = if denominator > 0.0 {
+                    timing.ticks as f64 / denominator
                 } else {
                     0.0
                 };
+                if simulated {
+                    d.realtime_factor = Some(if elapsed > 0.0 {
+                        sim_span / elapsed
+                    } else {
+                        0.0
+                    });
+                }
                 d.jitter_p50_us = Timing::us(&timing.wake, 0.5);
                 d.jitter_p99_us = Timing::us(&timing.wake, 0.99);
                 d.jitter_max_us = Timing::max_us(&timing.wake);

@@ -372,3 +372,8 @@ def run_node_to_exit(args: list[str], timeout: float = 30.0, env: dict | None = 
 def params_file_blocks(path: Path) -> list[str]:
     """Top-level keys of a ROS parameter file (the node names its blocks are for)."""
     return re.findall(r"^([^\s#][^:]*):\s*$", path.read_text(), flags=re.M)
+
+
+def diag_values(d) -> dict[str, str]:
+    """The key-value pairs of a diagnostic_msgs/DiagnosticArray, all statuses together."""
+    return {kv.key: kv.value for s in d.status for kv in s.values}

@@ -107,3 +107,11 @@ def test_stamps_follow_an_rclpy_clock(peer):
     assert evs and all(T0_NS <= r.stamp_ns(e.header.stamp) <= latest for e in evs)
     assert ds and all(r.stamp_ns(d.header.stamp) <= latest for d in ds)
     assert any(r.stamp_ns(d.header.stamp) >= T0_NS for d in ds)
+    # With simulated time the rate is ticks per simulated second (1 kHz however fast the clock
+    # runs), and the real-time factor says how fast it ran against the wall clock.
+    running = [r.diag_values(d) for d in ds if r.stamp_ns(d.header.stamp) >= T0_NS]
+    running = [v for v in running if float(v.get("realtime_factor", "0")) > 0.5]
+    assert running, [r.diag_values(d) for d in ds]
+    for v in running:
+        assert abs(float(v["rate_hz_achieved"]) - r.RATE_HZ) < 1.0, v
+        assert 0.5 < float(v["realtime_factor"]) < 1.5, v
