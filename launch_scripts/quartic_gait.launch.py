@@ -22,7 +22,7 @@ def generate_launch_description():
             Node(
                 package="quartic_gait",
                 executable="quartic_gait_node",
-                name="quartic_gait",
+                name="quartic_gait_node",
                 namespace=LaunchConfiguration("namespace"),
                 parameters=[LaunchConfiguration("params_file")],
                 arguments=["--ros-args", "--log-level", LaunchConfiguration("log_level")],

@@ -4,7 +4,7 @@
   <arg name="params_file" default="$(find-pkg-share quartic_gait)/launch_scripts/quartic_gait_node.yaml"/>
   <arg name="namespace" default=""/>
   <arg name="log_level" default="info"/>
-  <node pkg="quartic_gait" exec="quartic_gait_node" name="quartic_gait" namespace="$(var namespace)"
+  <node pkg="quartic_gait" exec="quartic_gait_node" name="quartic_gait_node" namespace="$(var namespace)"
         output="screen" ros_args="--log-level $(var log_level)">
     <param from="$(var params_file)"/>
   </node>

@@ -17,3 +17,6 @@
     realtime_priority: 0     # SCHED_FIFO priority of the loop thread, 0 = off
     lock_memory: false       # mlockall at start-up
     publish_tf: false        # /tf world_frame -> com
+    feedback: none           # none | speed | resync: what the loop does with measured_odom
+    feedback_integral_gain: 0.05   # k_I of the measured speed error, per stride
+    lifecycle: false         # a managed node: nothing runs until configure and activate
