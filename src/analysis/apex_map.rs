@@ -10,23 +10,23 @@ use crate::sim::{ApexState, RunningSim, SimError, StanceMonitors};
 /// Gait metrics of one stride from apex to apex (Table III's quantities).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct StrideMetrics {
-    /// Apex-to-apex period T [s].
+    /// Apex-to-apex period T (s).
     pub period: f64,
-    /// Contact time t_c [s].
+    /// Contact time t_c (s).
     pub contact_time: f64,
-    /// Flight time t_f = T − t_c [s].
+    /// Flight time t_f = T − t_c (s).
     pub flight_time: f64,
     /// Duty factor t_c / (2T), eq. (17).
     pub duty_factor: f64,
-    /// Largest leg-force magnitude [N].
+    /// Largest leg-force magnitude (N).
     pub peak_force: f64,
-    /// Leg angle to the horizontal at touchdown [deg].
+    /// Leg angle to the horizontal at touchdown (deg).
     pub touchdown_angle_deg: f64,
-    /// Vertical speed at touchdown [m/s].
+    /// Vertical speed at touchdown (m/s).
     pub touchdown_vy: f64,
-    /// Largest compression Δℓ [m].
+    /// Largest compression Δℓ (m).
     pub max_compression: f64,
-    /// Time of maximum compression after touchdown [s].
+    /// Time of maximum compression after touchdown (s).
     pub time_to_max_compression: f64,
 }
 
@@ -111,9 +111,9 @@ pub struct Convergence {
     pub strides: usize,
     /// X_k = (x, ẋ, y, ẏ) relative to the last touchdown.
     pub state: Vector<4>,
-    /// Absolute apex height of X_k [m].
+    /// Absolute apex height of X_k (m).
     pub apex_height: f64,
-    /// T_k = t_k − t_{k−1} [s].
+    /// T_k = t_k − t_{k−1} (s).
     pub period: f64,
     /// The last ‖X_k − X_{k−1}‖.
     pub error: f64,
@@ -161,7 +161,7 @@ pub fn iterate_from_touchdown(
 pub struct LimitCycle {
     /// X* = (x*, ẋ*, y*, 0), relative to the touchdown (§V).
     pub fixed_point: Vector<4>,
-    /// Absolute apex height [m].
+    /// Absolute apex height (m).
     pub apex_height: f64,
     /// Gait metrics of the periodic stride.
     pub metrics: StrideMetrics,

@@ -49,7 +49,7 @@ pub struct ApexStability {
 pub(crate) const REAL_PAIR_TOLERANCE: f64 = 1e-8;
 
 /// The eigenvalues of a 2 × 2 matrix, largest modulus first; a pair whose imaginary parts are
-/// within [`REAL_PAIR_TOLERANCE`]·‖M‖ of zero is reported as a double real eigenvalue.
+/// within 1e-8·‖M‖ (`REAL_PAIR_TOLERANCE`) of zero is reported as a double real eigenvalue.
 pub fn eigenvalues_2x2(m: &Matrix2<f64>) -> [Multiplier; 2] {
     let tr = m.trace();
     let det = m.determinant();

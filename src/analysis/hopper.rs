@@ -59,9 +59,9 @@ pub enum HopperError {
         "singular Newton step at z₁ = {z1} m, ż₁ = {z1_dot} m/s (J = M − I is singular: a multiplier of M is 1)"
     )]
     SingularNewtonStep {
-        /// z₁ of the iterate [m].
+        /// z₁ of the iterate (m).
         z1: f64,
-        /// ż₁ of the iterate [m/s].
+        /// ż₁ of the iterate (m/s).
         z1_dot: f64,
     },
     /// The flow is tangent to a switching surface: the saltation matrix does not exist.
@@ -81,9 +81,9 @@ pub enum HopperError {
     NoTransition {
         /// The missing transition.
         transition: Transition,
-        /// z₁ at the period start [m].
+        /// z₁ at the period start (m).
         z1: f64,
-        /// ż₁ at the period start [m/s].
+        /// ż₁ at the period start (m/s).
         z1_dot: f64,
     },
     /// The foot does not leave the ground at the period start (its free acceleration is ≤ 0).
@@ -91,11 +91,11 @@ pub enum HopperError {
         "no hop from z₁ = {z1} m, ż₁ = {z1_dot} m/s: the foot would accelerate into the ground ({foot_acceleration} m/s²)"
     )]
     NotHopping {
-        /// z₁ [m].
+        /// z₁ (m).
         z1: f64,
-        /// ż₁ [m/s].
+        /// ż₁ (m/s).
         z1_dot: f64,
-        /// z̈₂ under f_F at the start [m/s²].
+        /// z̈₂ under f_F at the start (m/s²).
         foot_acceleration: f64,
     },
     /// The eigenvalue iteration did not converge (non-finite matrix).
@@ -145,11 +145,11 @@ pub struct Period {
     pub u0: Vector2<f64>,
     /// u_e = (z₁, ż₁) at the end of the ground phase (eq. 17).
     pub u_e: Vector2<f64>,
-    /// Touchdown time t_F2G [s].
+    /// Touchdown time t_F2G (s).
     pub touchdown_time: f64,
     /// x⁻_F2G, the state just before the impact (eq. 16).
     pub touchdown_state: HopperState,
-    /// Liftoff time t_G2F: the period [s].
+    /// Liftoff time t_G2F: the period (s).
     pub period: f64,
     /// x_G2F, the state at liftoff (eq. 17).
     pub liftoff_state: HopperState,

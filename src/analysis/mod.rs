@@ -51,9 +51,9 @@ pub enum AnalysisError {
         "singular Newton step at speed {speed} m/s, apex height {height} m (a multiplier is 1: the orbit is not isolated)"
     )]
     SingularJacobian {
-        /// Forward speed of the iterate [m/s].
+        /// Forward speed of the iterate (m/s).
         speed: f64,
-        /// Apex height of the iterate [m].
+        /// Apex height of the iterate (m).
         height: f64,
     },
     /// The stability analysis failed (grazing contact, missing crossing).

@@ -47,14 +47,14 @@ pub enum PushPhase {
 /// What is done to the gait.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Perturbation {
-    /// The floor moves by `height` [m] (> 0 up, < 0 down) for the next touchdown.
+    /// The floor moves by `height` (m; > 0 up, < 0 down) for the next touchdown.
     GroundStep {
-        /// Step height [m].
+        /// Step height (m).
         height: f64,
     },
-    /// An impulse `impulse` [N·s] = m·Δv at `phase` of the stride.
+    /// An impulse `impulse` (N·s) = m·Δv at `phase` of the stride.
     Push {
-        /// Horizontal and vertical impulse [N·s].
+        /// Horizontal and vertical impulse (N·s).
         impulse: Vec2,
         /// When.
         phase: PushPhase,
@@ -78,7 +78,7 @@ pub struct Experiment {
     pub at_stride: usize,
     /// Strides simulated after it.
     pub max_strides: usize,
-    /// Recovery tolerance on |ẋ − ẋ*| [m/s] and |h − h*| [m].
+    /// Recovery tolerance on |ẋ − ẋ*| (m/s) and |h − h*| (m).
     pub tol: f64,
     /// Use the stride-to-stride speed controller.
     pub controller: bool,
@@ -89,15 +89,15 @@ pub struct Experiment {
 pub struct ApexRecord {
     /// Strides since the perturbation (1 = the perturbed stride).
     pub stride: usize,
-    /// Apex time [s].
+    /// Apex time (s).
     pub t: f64,
-    /// Forward speed ẋ [m/s].
+    /// Forward speed ẋ (m/s).
     pub speed: f64,
-    /// Apex height above the current floor [m].
+    /// Apex height above the current floor (m).
     pub apex_height: f64,
     /// max(|ẋ − ẋ*|, |h − h*|).
     pub deviation: f64,
-    /// δ used for this stride [m].
+    /// δ used for this stride (m).
     pub amplitude: f64,
 }
 
@@ -106,13 +106,13 @@ pub struct ApexRecord {
 pub struct LeadApex {
     /// Strides before the perturbed stride starts (0 = the apex it starts from).
     pub before: usize,
-    /// Apex time [s].
+    /// Apex time (s).
     pub t: f64,
-    /// Forward speed ẋ [m/s].
+    /// Forward speed ẋ (m/s).
     pub speed: f64,
-    /// Apex height above the floor [m].
+    /// Apex height above the floor (m).
     pub apex_height: f64,
-    /// δ the unperturbed gait sets at this apex [m].
+    /// δ the unperturbed gait sets at this apex (m).
     pub amplitude: f64,
 }
 
@@ -139,7 +139,7 @@ pub enum FailureKind {
 pub struct Failure {
     /// Strides since the perturbation (1 = the perturbed stride; 0 = before it).
     pub stride: usize,
-    /// Time [s] (NaN if not known).
+    /// Time (s; NaN if not known).
     pub t: f64,
     /// Kind.
     pub kind: FailureKind,
@@ -177,7 +177,7 @@ pub struct Report {
     /// Fixed point recovery is measured against (after a parameter step, or under the
     /// controller, the one of that gait); relative to the floor in force.
     pub target: Option<(f64, f64)>,
-    /// The speed the controller commands [m/s] (`None`: open loop).
+    /// The speed the controller commands (m/s; `None`: open loop).
     pub commanded_speed: Option<f64>,
     /// The K + 1 unperturbed apexes, oldest first; the last one starts the perturbed stride.
     pub lead_in: Vec<LeadApex>,
@@ -452,12 +452,12 @@ fn push(sim: &mut RunningSim, impulse: Vec2, phase: PushPhase) -> Result<(), Sim
 }
 
 /// The largest step (down if `down`) that the gait survives, scanning 0 < step ≤ `max` in
-/// increments `increment` [m] until the first failure, then bisecting to `resolution`.
+/// increments `increment` (m) until the first failure, then bisecting to `resolution`.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct StepLimit {
-    /// Largest step survived [m] (0 if even the first increment fails).
+    /// Largest step survived (m; 0 if even the first increment fails).
     pub largest_survived: f64,
-    /// The smallest failing step found [m] and its failure (`None`: none up to `max`).
+    /// The smallest failing step found (m) and its failure (`None`: none up to `max`).
     pub first_failure: Option<(f64, Failure)>,
     /// Every run, in the order run (the grid, then the bisection).
     pub runs: Vec<StepRun>,
@@ -466,7 +466,7 @@ pub struct StepLimit {
 /// One run of a step sweep.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct StepRun {
-    /// Step height [m], > 0 (down or up as the sweep).
+    /// Step height (m), > 0 (down or up as the sweep).
     pub height: f64,
     /// What happened.
     pub outcome: Outcome,
@@ -475,11 +475,11 @@ pub struct StepRun {
 /// Options of [`largest_step`].
 #[derive(Clone, Copy, Debug)]
 pub struct StepSweep {
-    /// Largest step tried [m].
+    /// Largest step tried (m).
     pub max: f64,
-    /// Grid increment [m].
+    /// Grid increment (m).
     pub increment: f64,
-    /// Bisection resolution [m].
+    /// Bisection resolution (m).
     pub resolution: f64,
 }
 

@@ -13,7 +13,7 @@ pub struct RegulatedGait {
     pub params: RunningParams,
     /// The limit cycle at that δ.
     pub cycle: LimitCycle,
-    /// d(ẋ*)/dδ and d(h*)/dδ at the fixed point [m/s per m, m per m].
+    /// d(ẋ*)/dδ and d(h*)/dδ at the fixed point (m/s per m, m per m).
     pub sensitivity: nalgebra::Vector2<f64>,
     /// Stability of the apex map at the fixed point.
     pub stability: ApexStability,
@@ -27,15 +27,15 @@ pub enum RegulationError {
         "target speed {target} m/s is out of reach by the amplitude δ: the limit cycles found span {min_speed:.4}–{max_speed:.4} m/s (δ {min_delta:.4}–{max_delta:.4} m); change the stiffness or the leg length for this speed"
     )]
     OutOfReach {
-        /// The target [m/s].
+        /// The target (m/s).
         target: f64,
-        /// Slowest limit cycle found [m/s].
+        /// Slowest limit cycle found (m/s).
         min_speed: f64,
-        /// Fastest limit cycle found [m/s].
+        /// Fastest limit cycle found (m/s).
         max_speed: f64,
-        /// δ of the slowest [m].
+        /// δ of the slowest (m).
         min_delta: f64,
-        /// δ of the fastest [m].
+        /// δ of the fastest (m).
         max_delta: f64,
     },
     /// The target is not a finite positive speed.
@@ -198,7 +198,7 @@ impl SpeedController {
         Ok(())
     }
 
-    /// The commanded speed [m/s].
+    /// The commanded speed (m/s).
     pub fn commanded(&self) -> f64 {
         self.commanded
     }

@@ -166,16 +166,16 @@ pub struct SlipCell {
     pub error: Option<&'static str>,
 }
 
-/// The fixed part of a spring-mass sweep over stiffness k [N/m] × angle of attack α0 [deg].
+/// The fixed part of a spring-mass sweep over stiffness k (N/m) × angle of attack α0 (deg).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct SlipSweep {
-    /// Mass m [kg].
+    /// Mass m (kg).
     pub mass: f64,
-    /// Leg rest length ℓ0 [m].
+    /// Leg rest length ℓ0 (m).
     pub leg_length: f64,
-    /// Gravity g [m/s²].
+    /// Gravity g (m/s²).
     pub gravity: f64,
-    /// Forward speed ẋ0 at the first apex y0 = ℓ0 [m/s].
+    /// Forward speed ẋ0 at the first apex y0 = ℓ0 (m/s).
     pub speed: f64,
     /// Steps to run per cell (Fig. 5: 24 + 1, so that "stable" is decidable).
     pub max_steps: usize,
@@ -196,7 +196,7 @@ impl SlipSweep {
         }
     }
 
-    /// One cell at stiffness `k` [N/m] and angle of attack `angle_deg` [deg].
+    /// One cell at stiffness `k` (N/m) and angle of attack `angle_deg` (deg).
     pub fn cell(&self, k: f64, angle_deg: f64) -> SlipCell {
         let bad = |e: &'static str| SlipCell {
             steps: 0,
@@ -228,7 +228,7 @@ impl SlipSweep {
         }
     }
 
-    /// The whole map, k [N/m] along `x`, α0 [deg] along `y`.
+    /// The whole map, k (N/m) along `x`, α0 (deg) along `y`.
     pub fn run(&self, k: Axis, angle: Axis, progress: &(dyn Fn() + Sync)) -> Map<SlipCell> {
         sweep(k, angle, |k, a| self.cell(k, a), progress)
     }
@@ -241,7 +241,7 @@ pub struct QuarticCell {
     pub valid: bool,
     /// A fixed point of the apex map was found (Newton).
     pub fixed_point: bool,
-    /// Apex speed ẋ* and height h* of the fixed point [m/s, m].
+    /// Apex speed ẋ* and height h* of the fixed point (m/s, m).
     pub apex: Option<[f64; 2]>,
     /// Largest Floquet multiplier modulus |λ|max of the apex map.
     pub max_multiplier: Option<f64>,
@@ -274,7 +274,7 @@ impl QuarticCell {
 pub struct Disturbance {
     /// Relative change of the apex speed at the start (e.g. 0.05 = +5 %).
     pub speed: f64,
-    /// Change of the apex height at the start [m].
+    /// Change of the apex height at the start (m).
     pub height: f64,
     /// Strides to run.
     pub strides: usize,

@@ -29,7 +29,7 @@ pub struct GaitBagSpec {
     pub params: RunningParams,
     /// Strides (apex events) to record; the bag ends with the tick holding the last apex.
     pub strides: usize,
-    /// Tick rate [Hz] (the node's `rate_hz`).
+    /// Tick rate (Hz; the node's `rate_hz`).
     pub rate_hz: f64,
     /// `header.frame_id` of every stamped message (the node's `world_frame`).
     pub world_frame: String,

@@ -1,10 +1,11 @@
 //! The ROS 2 node (feature `ros`): the real-time loop of [`crate::rt`] on DDS via ros2-client.
 //!
-//! Threads: the loop (`qg-rt`, no DDS, no lock), the publisher (`qg-pub`, [`dds`]: drains the
+//! Threads: the loop (`qg-rt`, no DDS, no lock), the publisher (`qg-pub`, `dds.rs`: drains the
 //! loop's queues through the telemetry path and writes every topic), the worker (`qg-lc`,
-//! [`worker`]: Newton shooting for each new parameter set, a speed controller for each
+//! `worker.rs`: Newton shooting for each new parameter set, a speed controller for each
 //! `cmd_vel`), the smol executor running the Spinner (discovery, parameter services, rosout),
-//! and the main thread taking `cmd_vel`, `cmd_amplitude` and `/clock` ([`run`]).
+//! and the main thread taking `cmd_vel`, `cmd_amplitude`, `measured_odom` and `/clock`
+//! ([`run()`]).
 //!
 //! Speed regulation: an accepted `cmd_vel` asks the worker for a
 //! [`crate::analysis::regulation::SpeedController`] (the feed-forward δ(v_c) and the

@@ -42,13 +42,13 @@ pub fn declared_names() -> impl Iterator<Item = &'static str> {
 pub struct NodeConfig {
     /// Model parameters (m, ℓ0, k, ε, δ, μ, g).
     pub model: RunningParams,
-    /// Loop rate [Hz] (default 1000).
+    /// Loop rate (Hz; default 1000).
     pub rate_hz: f64,
     /// Frame of all published positions (default `odom`).
     pub world_frame: String,
     /// Tick on `/clock` (`rosgraph_msgs/msg/Clock`) instead of the steady clock.
     pub use_sim_time: bool,
-    /// Accepted `cmd_vel.linear.x` range [m/s].
+    /// Accepted `cmd_vel.linear.x` range (m/s).
     pub limits: SpeedLimits,
     /// SCHED_FIFO priority of the loop thread, 0 = off.
     pub realtime_priority: u8,

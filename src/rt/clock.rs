@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicI64, Ordering};
 
 use rustix::time::{ClockId, Timespec};
 
-/// Longest single wait, so the loop can notice a stop request [ns].
+/// Longest single wait, so the loop can notice a stop request (ns).
 pub const MAX_WAIT_NS: i64 = 50_000_000;
 
 /// A time source the loop sleeps on.
@@ -87,7 +87,7 @@ struct SimShared {
     origin: AtomicI64,
 }
 
-/// The writer's handle of a [`SimClock`]: stores each received `/clock` time [ns].
+/// The writer's handle of a [`SimClock`]: stores each received `/clock` time (ns).
 #[derive(Clone, Debug)]
 pub struct SimClockFeed(Arc<SimShared>);
 
@@ -109,7 +109,7 @@ impl SimClockFeed {
         (v != UNSET).then_some(v)
     }
 
-    /// The first simulated time received (the loop's origin) [ns], if any.
+    /// The first simulated time received, the loop's origin (ns), if any.
     pub fn origin_ns(&self) -> Option<i64> {
         let v = self.0.origin.load(Ordering::Acquire);
         (v != UNSET).then_some(v)
@@ -132,7 +132,7 @@ impl SimClockFeed {
 }
 
 impl SimClock {
-    /// Poll period of the wait [ns].
+    /// Poll period of the wait (ns).
     pub const POLL_NS: i64 = 100_000;
 
     /// A simulated clock and the feed that the `/clock` subscriber writes.

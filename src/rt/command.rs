@@ -6,12 +6,12 @@ use crate::analysis::{AnalysisError, fixed_point};
 use crate::model::ModelError;
 use crate::model::running::RunningParams;
 
-/// Commanded forward-speed limits [m/s].
+/// Commanded forward-speed limits (m/s).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpeedLimits {
-    /// Lowest accepted speed [m/s].
+    /// Lowest accepted speed (m/s).
     pub min_speed: f64,
-    /// Highest accepted speed [m/s].
+    /// Highest accepted speed (m/s).
     pub max_speed: f64,
 }
 
@@ -39,7 +39,7 @@ pub enum Rejection {
     Model(#[from] ModelError),
 }
 
-/// Checks a commanded speed (`cmd_vel.linear.x`) [m/s].
+/// Checks a commanded speed (`cmd_vel.linear.x`, m/s).
 pub fn check_speed(value: f64, limits: SpeedLimits) -> Result<f64, Rejection> {
     if !value.is_finite() {
         return Err(Rejection::NotFinite(value));
@@ -57,7 +57,7 @@ pub fn check_speed(value: f64, limits: SpeedLimits) -> Result<f64, Rejection> {
     Ok(value)
 }
 
-/// Checks a commanded amplitude δ [m] (`cmd_amplitude`): finite, positive, α < δ < ℓ0
+/// Checks a commanded amplitude δ (`cmd_amplitude`, m): finite, positive, α < δ < ℓ0
 /// (eq. (11); δ ≤ α has no flight). Returns the parameters with the new δ.
 pub fn check_amplitude(value: f64, params: &RunningParams) -> Result<RunningParams, Rejection> {
     if !value.is_finite() {
@@ -75,7 +75,7 @@ pub fn check_amplitude(value: f64, params: &RunningParams) -> Result<RunningPara
 pub struct Target {
     /// Model parameters (with regulation on: the feed-forward gait's, δ = δ(v_c)).
     pub params: RunningParams,
-    /// Commanded forward speed [m/s]: the `cmd_vel` target with regulation on, else the speed of
+    /// Commanded forward speed (m/s): the `cmd_vel` target with regulation on, else the speed of
     /// the limit cycle of `params` (what the fixed δ runs at).
     pub commanded_speed: f64,
     /// Speed regulation: at each apex the loop sets δ for the coming stride to
@@ -114,9 +114,9 @@ impl Target {
 pub struct ResetPoint {
     /// Parameters of the limit cycle.
     pub params: RunningParams,
-    /// Apex forward speed ẋ* [m/s].
+    /// Apex forward speed ẋ* (m/s).
     pub speed: f64,
-    /// Apex height y* [m].
+    /// Apex height y* (m).
     pub height: f64,
 }
 

@@ -83,9 +83,9 @@ pub struct TickRecord {
     pub commanded_speed: f64,
     /// The model parameters of the stride in progress (δ as regulated for it).
     pub params: RunningParams,
-    /// How late the wake-up that processed this tick was, after t_k [ns].
+    /// How late the wake-up that processed this tick was, after t_k (ns).
     pub lateness_ns: i64,
-    /// Compute and hand-off time of this tick [ns].
+    /// Compute and hand-off time of this tick (ns).
     pub compute_ns: u64,
     /// Whether an earlier tick was processed by the same wake-up (this one was caught up).
     pub caught_up: bool,
@@ -308,7 +308,7 @@ pub fn rt_pair(
 }
 
 impl RtCore {
-    /// Tick rate [Hz].
+    /// Tick rate (Hz).
     pub fn rate_hz(&self) -> f64 {
         self.rate_hz
     }
@@ -318,12 +318,12 @@ impl RtCore {
         self.k
     }
 
-    /// Model time of tick k: t_k = k / rate_hz [s since the origin].
+    /// Model time of tick k: t_k = k / rate_hz (s since the origin).
     pub fn tick_time(&self, k: u64) -> f64 {
         k as f64 / self.rate_hz
     }
 
-    /// Deadline of tick k on the clock [ns since the origin].
+    /// Deadline of tick k on the clock (ns since the origin).
     pub fn deadline_ns(&self, k: u64) -> i64 {
         (self.tick_time(k) * 1e9).round() as i64
     }

@@ -11,19 +11,19 @@ use crate::rt::TickRecord;
 /// What one `/diagnostics` window reports (README "Topics and QoS" lists the keys).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LoopDiagnostics {
-    /// Target tick rate [Hz].
+    /// Target tick rate (Hz).
     pub rate_hz_target: f64,
-    /// Achieved tick rate over the window [Hz].
+    /// Achieved tick rate over the window (Hz).
     pub rate_hz_achieved: f64,
-    /// Wake-up lateness p50 [µs].
+    /// Wake-up lateness p50 (µs).
     pub jitter_p50_us: f64,
-    /// Wake-up lateness p99 [µs].
+    /// Wake-up lateness p99 (µs).
     pub jitter_p99_us: f64,
-    /// Wake-up lateness max [µs].
+    /// Wake-up lateness max (µs).
     pub jitter_max_us: f64,
-    /// Compute time p50 [µs].
+    /// Compute time p50 (µs).
     pub compute_p50_us: f64,
-    /// Compute time p99 [µs].
+    /// Compute time p99 (µs).
     pub compute_p99_us: f64,
     /// Overruns so far.
     pub overruns: u64,
@@ -35,9 +35,9 @@ pub struct LoopDiagnostics {
     pub rejected_commands: u64,
     /// Faults so far.
     pub faults: u64,
-    /// Commanded speed [m/s].
+    /// Commanded speed (m/s).
     pub commanded_speed: f64,
-    /// Speed at the last apex [m/s].
+    /// Speed at the last apex (m/s).
     pub actual_speed: f64,
     /// Failed publish calls so far.
     pub publish_errors: u64,
@@ -156,9 +156,9 @@ pub fn diagnostics_message(stamp: Time, hardware_id: &str, d: &LoopDiagnostics) 
 
 /// Wake-up lateness and compute-time statistics over a window or a whole run.
 pub struct Timing {
-    /// Wake-up lateness after the deadline, first tick of each wake-up [ns].
+    /// Wake-up lateness after the deadline, first tick of each wake-up (ns).
     pub wake: Histogram<u64>,
-    /// Compute-and-hand-off time per tick [ns].
+    /// Compute-and-hand-off time per tick (ns).
     pub compute: Histogram<u64>,
     /// Ticks seen.
     pub ticks: u64,

@@ -34,19 +34,19 @@ pub struct Summary {
     pub ticks: u64,
     /// Steady-clock seconds from the first to the last tick drained.
     pub elapsed_s: f64,
-    /// Mean tick rate (ticks − 1) / elapsed [Hz].
+    /// Mean tick rate (ticks − 1) / elapsed (Hz).
     pub mean_rate_hz: f64,
     /// Whether every tick index from the first to the last was seen (nothing skipped).
     pub contiguous: bool,
-    /// Wake-up lateness p50 [µs].
+    /// Wake-up lateness p50 (µs).
     pub wake_p50_us: f64,
-    /// Wake-up lateness p99 [µs].
+    /// Wake-up lateness p99 (µs).
     pub wake_p99_us: f64,
-    /// Wake-up lateness max [µs].
+    /// Wake-up lateness max (µs).
     pub wake_max_us: f64,
-    /// Compute-and-hand-off time p50 [µs].
+    /// Compute-and-hand-off time p50 (µs).
     pub compute_p50_us: f64,
-    /// Compute-and-hand-off time p99 [µs].
+    /// Compute-and-hand-off time p99 (µs).
     pub compute_p99_us: f64,
     /// Overruns (caught-up ticks).
     pub overruns: u64,

@@ -20,10 +20,10 @@ pub struct Stamp {
 /// Where loop time 0 is in ROS time.
 #[derive(Clone)]
 pub enum StampOrigin {
-    /// A fixed ROS time [ns]: the system time when the loop's steady clock started (the
+    /// A fixed ROS time (ns): the system time when the loop's steady clock started (the
     /// node), or 0 (an offline recording).
     Fixed(i64),
-    /// A ROS time [ns] that moves when a parked loop resumes (a lifecycle node's activate):
+    /// A ROS time (ns) that moves when a parked loop resumes (a lifecycle node's activate):
     /// the system time at the loop's origin as the resumed steady clock counts it.
     Shared(Arc<AtomicI64>),
     /// Simulated time: the first `/clock` value (unknown until it arrives).
@@ -40,7 +40,7 @@ impl StampOrigin {
         }
     }
 
-    /// The ROS time now [ns]: the system time, or with simulated time the latest `/clock`
+    /// The ROS time now (ns): the system time, or with simulated time the latest `/clock`
     /// (`None` before the first).
     pub fn now_ns(&self) -> Option<i64> {
         match self {
@@ -51,7 +51,7 @@ impl StampOrigin {
         }
     }
 
-    /// The stamp of loop time `t` [s]; `None` if t is not finite, the origin is not known yet,
+    /// The stamp of loop time `t` (s); `None` if t is not finite, the origin is not known yet,
     /// or the time does not fit.
     pub fn stamp(&self, t: f64) -> Option<Stamp> {
         let origin = self.origin_ns()?;

@@ -11,9 +11,9 @@ const NANOS_PER_SEC: i128 = 1_000_000_000;
     Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize,
 )]
 pub struct Time {
-    /// Whole seconds (floor of the time) \[s\].
+    /// Whole seconds, the floor of the time (s).
     pub sec: i32,
-    /// Nanoseconds past `sec`, in [0, 1e9) \[ns\].
+    /// Nanoseconds past `sec`, in [0, 1e9) (ns).
     pub nanosec: u32,
 }
 ros_message!(

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 /// A row-major 6×6 covariance over (x, y, z, rot x, rot y, rot z).
 pub type Covariance = [f64; 36];
 
-/// `geometry_msgs/msg/Point`: a position \[m\].
+/// `geometry_msgs/msg/Point`: a position (m).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Point {
     /// x.
@@ -71,7 +71,7 @@ impl Default for Quaternion {
 /// `geometry_msgs/msg/Pose`: position and orientation.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Pose {
-    /// Position \[m\].
+    /// Position (m).
     pub position: Point,
     /// Orientation.
     pub orientation: Quaternion,
@@ -103,12 +103,12 @@ impl Default for PoseWithCovariance {
     }
 }
 
-/// `geometry_msgs/msg/Twist`: linear [m/s] and angular [rad/s] velocity.
+/// `geometry_msgs/msg/Twist`: linear (m/s) and angular (rad/s) velocity.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Twist {
-    /// Linear velocity [m/s].
+    /// Linear velocity (m/s).
     pub linear: Vector3,
-    /// Angular velocity [rad/s].
+    /// Angular velocity (rad/s).
     pub angular: Vector3,
 }
 ros_message!(Twist, "geometry_msgs", "Twist", defs::GEOMETRY_MSGS_TWIST);
@@ -138,12 +138,12 @@ impl Default for TwistWithCovariance {
     }
 }
 
-/// `geometry_msgs/msg/Wrench`: force \[N\] and torque [N·m].
+/// `geometry_msgs/msg/Wrench`: force (N) and torque (N·m).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Wrench {
-    /// Force \[N\].
+    /// Force (N).
     pub force: Vector3,
-    /// Torque [N·m].
+    /// Torque (N·m).
     pub torque: Vector3,
 }
 ros_message!(
@@ -168,10 +168,10 @@ ros_message!(
     defs::GEOMETRY_MSGS_WRENCH_STAMPED
 );
 
-/// `geometry_msgs/msg/Transform`: translation \[m\] and rotation.
+/// `geometry_msgs/msg/Transform`: translation (m) and rotation.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Transform {
-    /// Translation \[m\].
+    /// Translation (m).
     pub translation: Vector3,
     /// Rotation.
     pub rotation: Quaternion,

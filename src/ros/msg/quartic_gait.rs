@@ -14,27 +14,27 @@ pub struct GaitState {
     pub phase: u8,
     /// Stride number (incremented at each touchdown).
     pub stride_index: u64,
-    /// Centre-of-mass position \[m\].
+    /// Centre-of-mass position (m).
     pub com_position: Point,
-    /// Centre-of-mass velocity [m/s].
+    /// Centre-of-mass velocity (m/s).
     pub com_velocity: Vector3,
-    /// VBLA foot point in flight, fixed contact point in stance \[m\].
+    /// VBLA foot point in flight, fixed contact point in stance (m).
     pub foot_position: Point,
-    /// Leg length ℓ = |com − foot| \[m\].
+    /// Leg length ℓ = |com − foot| (m).
     pub leg_length: f64,
-    /// Compression s = ℓ0 − ℓ \[m\].
+    /// Compression s = ℓ0 − ℓ (m).
     pub compression: f64,
-    /// Compression rate ṡ [m/s].
+    /// Compression rate ṡ (m/s).
     pub compression_rate: f64,
-    /// Leg force on the centre of mass \[N\].
+    /// Leg force on the centre of mass (N).
     pub force: Vector3,
-    /// Rest length ℓ0 \[m\].
+    /// Rest length ℓ0 (m).
     pub rest_length: f64,
-    /// Stiffness m·ω² [N/m].
+    /// Stiffness m·ω² (N/m).
     pub stiffness: f64,
-    /// Instantaneous damping m·ω·ε·(s⁴/δ² − s²) [N·s/m], eq. (15) of the quartic paper.
+    /// Instantaneous damping m·ω·ε·(s⁴/δ² − s²) (N·s/m), eq. (15) of the quartic paper.
     pub damping: f64,
-    /// Amplitude δ \[m\].
+    /// Amplitude δ (m).
     pub amplitude: f64,
     /// Energy regulation ε (1/m²).
     pub energy_regulation: f64,
@@ -44,9 +44,9 @@ pub struct GaitState {
     pub vbla_mu: f64,
     /// Gravity g (m/s²).
     pub gravity: f64,
-    /// Commanded forward speed [m/s].
+    /// Commanded forward speed (m/s).
     pub commanded_speed: f64,
-    /// Forward speed at the last apex [m/s].
+    /// Forward speed at the last apex (m/s).
     pub last_apex_speed: f64,
 }
 ros_message!(
@@ -63,7 +63,7 @@ impl GaitState {
     pub const PHASE_STANCE: u8 = 1;
 
     /// The reference force rebuilt from the impedance fields alone:
-    /// (stiffness·s + damping·ṡ)·û with û = (com − foot)/leg_length \[N\].
+    /// (stiffness·s + damping·ṡ)·û with û = (com − foot)/leg_length (N).
     /// `None` if `leg_length` is not positive and finite.
     pub fn impedance_force(&self) -> Option<Vector3> {
         let l = self.leg_length;
@@ -91,11 +91,11 @@ pub struct GaitEvent {
     pub kind: u8,
     /// Stride number of this event.
     pub stride_index: u64,
-    /// Centre-of-mass position \[m\].
+    /// Centre-of-mass position (m).
     pub com_position: Point,
-    /// Centre-of-mass velocity [m/s].
+    /// Centre-of-mass velocity (m/s).
     pub com_velocity: Vector3,
-    /// Foot point \[m\].
+    /// Foot point (m).
     pub foot_position: Point,
     /// Leg angle to the horizontal at this stride's touchdown (rad).
     pub touchdown_angle: f64,
