@@ -9,7 +9,8 @@ use quartic_gait::model::running::{
     LiftoffGuard, MaxCompressionGuard, PeakForceGuard, RunningParams, Stance, vbla_direction,
 };
 
-/// The marathon fixed point found with DOPRI5 (commit 3fa4d4a, shooting tolerance).
+/// The marathon fixed point found with DOPRI5 at the shooting tolerance (a reference computed
+/// by the other Runge–Kutta pair, so a change of DOP853 that moves the orbit shows here).
 const DOPRI5_SPEED: f64 = 5.463207164767888;
 const DOPRI5_APEX_HEIGHT: f64 = 0.920422967624495;
 

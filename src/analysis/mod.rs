@@ -28,7 +28,7 @@ pub enum AnalysisError {
     Sim(#[from] SimError),
     /// The iterated map did not converge.
     #[error(
-        "no convergence within {strides} strides (last return moved by {error:e}; raise --max-strides or check the parameters)"
+        "no convergence within {strides} strides (last return moved by {error:e}; raise `max_strides` or check the parameters)"
     )]
     NotConverged {
         /// Strides run.

@@ -253,7 +253,7 @@ pub fn run(e: &Experiment) -> Result<Report, PerturbError> {
     }
     if e.max_strides == 0 {
         return Err(PerturbError::Invalid(
-            "at least one stride must follow the perturbation (raise --max-strides)".into(),
+            "at least one stride must follow the perturbation (raise `max_strides`)".into(),
         ));
     }
     let lc = fixed_point(e.params, None)?;

@@ -191,7 +191,7 @@ pub fn record(
     options: BagOptions,
 ) -> Result<GaitBagSummary, RecordError> {
     if spec.strides == 0 {
-        return Err(RecordError::Sim("--strides must be at least 1".into()));
+        return Err(RecordError::Sim("`strides` must be at least 1".into()));
     }
     let start =
         ResetPoint::limit_cycle(spec.params).map_err(|e| RecordError::Sim(e.to_string()))?;

@@ -4,7 +4,9 @@
 use super::cycle_report::{add_stability, limit_cycle_json, state_json, write_stability};
 use super::param_args::ParamArgs;
 use crate::analysis::floquet::apex_stability;
-use crate::analysis::{Convergence, SHOOTING_TOLERANCE, fixed_point, iterate_from_touchdown};
+use crate::analysis::{
+    AnalysisError, Convergence, SHOOTING_TOLERANCE, fixed_point, iterate_from_touchdown,
+};
 use crate::integrate::Tolerance;
 use crate::math::Vec2;
 use clap::Args;
@@ -42,6 +44,17 @@ fn parse_state(s: &str) -> Result<[f64; 4], String> {
     }
 }
 
+/// The library's error names the parameter (`max_strides`); the command line names its flag.
+fn with_flag_names(e: AnalysisError) -> Box<dyn std::error::Error> {
+    match e {
+        AnalysisError::NotConverged { .. } => e
+            .to_string()
+            .replace("`max_strides`", "--max-strides")
+            .into(),
+        e => e.into(),
+    }
+}
+
 /// Runs `limit-cycle`.
 pub(crate) fn run(
     a: LimitCycleArgs,
@@ -56,13 +69,16 @@ pub(crate) fn run(
             if x0[0] != 0.0 || x0[2] != 0.0 {
                 return Err("--iterate-from is a touchdown state: x and y are measured from the touchdown and must be 0".into());
             }
-            Some(iterate_from_touchdown(
-                p,
-                Vec2::new(x0[1], x0[3]),
-                a.tol,
-                a.max_strides,
-                Tolerance::DEFAULT,
-            )?)
+            Some(
+                iterate_from_touchdown(
+                    p,
+                    Vec2::new(x0[1], x0[3]),
+                    a.tol,
+                    a.max_strides,
+                    Tolerance::DEFAULT,
+                )
+                .map_err(with_flag_names)?,
+            )
         }
         None => None,
     };

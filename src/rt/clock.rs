@@ -177,7 +177,7 @@ impl Clock for SimClock {
     }
 }
 
-/// The wall-clock (system) time now [ns since the Unix epoch], for stamping steady-clock runs.
+/// The wall-clock (system) time now (ns since the Unix epoch), for stamping steady-clock runs.
 pub fn system_time_ns() -> i64 {
     let ts = rustix::time::clock_gettime(ClockId::Realtime);
     ts.tv_sec
