@@ -182,6 +182,25 @@ pub const SHOOTING_TOLERANCE: Tolerance = Tolerance {
 
 /// The fixed point of the apex map by Newton shooting on z = (ẋ, h), from `guess` or from a
 /// start found by iterating the map (it converges: the orbits are stable).
+///
+/// # Example
+///
+/// The marathon limit cycle (Table III and Fig. 8 of the quartic paper: ẋ* = 5.461 m/s,
+/// T* = 346 ms, t_c = 176 ms, f_max = 1725.5 N):
+///
+/// ```
+/// use quartic_gait::analysis::fixed_point;
+/// use quartic_gait::model::running::RunningParams;
+///
+/// let lc = fixed_point(RunningParams::marathon(), None)?;
+/// assert!(lc.residual < 1e-10);
+/// assert_eq!(lc.fixed_point[3], 0.0); // the apex: ẏ = 0
+/// assert!((lc.fixed_point[1] - 5.4632).abs() < 1e-4);
+/// assert!((lc.metrics.period - 0.34642).abs() < 1e-5);
+/// assert!((lc.metrics.contact_time - 0.17605).abs() < 1e-5);
+/// assert!((lc.metrics.peak_force - 1726.8).abs() < 0.1);
+/// # Ok::<(), quartic_gait::analysis::AnalysisError>(())
+/// ```
 pub fn fixed_point(
     params: RunningParams,
     guess: Option<(f64, f64)>,

@@ -49,6 +49,30 @@ pub struct Design {
 
 impl GaitSpec {
     /// Applies eqs. (17)–(23).
+    ///
+    /// # Example
+    ///
+    /// The marathon gait of Table II, then the model that runs it at ε = 5 m⁻²:
+    ///
+    /// ```
+    /// use quartic_gait::model::parameterization::GaitSpec;
+    ///
+    /// let spec = GaitSpec {
+    ///     speed: 5.55,
+    ///     mass: 55.17,
+    ///     leg_length: 1.0,
+    ///     contact_time: 0.170,
+    ///     duty_factor: 0.25,
+    ///     gravity: 9.81,
+    /// };
+    /// let d = spec.design()?;
+    /// assert!((d.stiffness - 9824.0).abs() < 1.0); // k_p (N/m), eq. (18)
+    /// assert!((d.amplitude - 0.1219).abs() < 1e-4); // δ (m), eq. (23)
+    /// assert!((d.vbla_mu - 0.493).abs() < 1e-3); // μ, eq. (22)
+    /// let p = d.running_params(&spec, 5.0)?;
+    /// assert_eq!((p.stiffness, p.amplitude), (d.stiffness, d.amplitude));
+    /// # Ok::<(), quartic_gait::model::ModelError>(())
+    /// ```
     pub fn design(&self) -> Result<Design, ModelError> {
         let v = check("speed", self.speed, self.speed > 0.0, "v > 0")?;
         let m = check("mass", self.mass, self.mass > 0.0, "m > 0")?;

@@ -208,7 +208,8 @@ pub struct RtIo {
     pub stats: Arc<RtStats>,
 }
 
-/// The loop state: the simulator, the tick counter and the RT ends of the hand-offs.
+/// The loop state: the simulator, the tick counter and the RT ends of the hand-offs. Built by
+/// [`rt_pair`] (with an example of driving it), advanced by [`RtCore::run_due`].
 pub struct RtCore {
     sim: RunningSim,
     rate_hz: f64,
@@ -248,6 +249,36 @@ struct FeedbackState {
 }
 
 /// Builds the loop state at the apex `start` (t = 0) and the I/O side's ends.
+///
+/// # Example
+///
+/// The node's loop without its thread: 100 ms of the marathon gait at 1 kHz, each tick due
+/// at its deadline k / rate_hz and advanced exactly to it ([`RtCore::run_due`]):
+///
+/// ```
+/// use quartic_gait::model::running::RunningParams;
+/// use quartic_gait::rt::{Capacities, ResetPoint, rt_pair};
+/// use quartic_gait::sim::{EventKind, Phase};
+///
+/// let start = ResetPoint::limit_cycle(RunningParams::marathon())?; // its apex
+/// let (mut core, mut io) = rt_pair(start, start.speed, 1000.0, Capacities::default())?;
+/// for k in 0..=100 {
+///     assert_eq!(core.run_due(core.deadline_ns(k)), 1); // one tick per deadline
+/// }
+/// let mut ticks = Vec::new();
+/// while let Ok(tick) = io.samples.pop() {
+///     ticks.push(tick);
+/// }
+/// assert_eq!(ticks.len(), 101);
+/// assert_eq!((ticks[100].k, ticks[100].sample.t), (100, 0.1)); // exactly on the grid
+/// // The first touchdown, at its located time between two ticks, then stance.
+/// let td = io.events.pop().expect("a touchdown");
+/// assert_eq!(td.event.kind, EventKind::Touchdown);
+/// assert!((td.event.t - 0.085195).abs() < 1e-6);
+/// assert_eq!(ticks[100].sample.phase, Phase::Stance);
+/// assert!((ticks[100].sample.force.norm() - 441.0).abs() < 1.0); // N
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn rt_pair(
     start: ResetPoint,
     commanded_speed: f64,
