@@ -10,23 +10,23 @@ use crate::sim::{ApexState, RunningSim, SimError, StanceMonitors};
 /// Gait metrics of one stride from apex to apex (Table III's quantities).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct StrideMetrics {
-    /// Apex-to-apex period T [s].
+    /// Apex-to-apex period T (s).
     pub period: f64,
-    /// Contact time t_c [s].
+    /// Contact time t_c (s).
     pub contact_time: f64,
-    /// Flight time t_f = T − t_c [s].
+    /// Flight time t_f = T − t_c (s).
     pub flight_time: f64,
     /// Duty factor t_c / (2T), eq. (17).
     pub duty_factor: f64,
-    /// Largest leg-force magnitude [N].
+    /// Largest leg-force magnitude (N).
     pub peak_force: f64,
-    /// Leg angle to the horizontal at touchdown [deg].
+    /// Leg angle to the horizontal at touchdown (deg).
     pub touchdown_angle_deg: f64,
-    /// Vertical speed at touchdown [m/s].
+    /// Vertical speed at touchdown (m/s).
     pub touchdown_vy: f64,
-    /// Largest compression Δℓ [m].
+    /// Largest compression Δℓ (m).
     pub max_compression: f64,
-    /// Time of maximum compression after touchdown [s].
+    /// Time of maximum compression after touchdown (s).
     pub time_to_max_compression: f64,
 }
 
@@ -111,9 +111,9 @@ pub struct Convergence {
     pub strides: usize,
     /// X_k = (x, ẋ, y, ẏ) relative to the last touchdown.
     pub state: Vector<4>,
-    /// Absolute apex height of X_k [m].
+    /// Absolute apex height of X_k (m).
     pub apex_height: f64,
-    /// T_k = t_k − t_{k−1} [s].
+    /// T_k = t_k − t_{k−1} (s).
     pub period: f64,
     /// The last ‖X_k − X_{k−1}‖.
     pub error: f64,
@@ -161,7 +161,7 @@ pub fn iterate_from_touchdown(
 pub struct LimitCycle {
     /// X* = (x*, ẋ*, y*, 0), relative to the touchdown (§V).
     pub fixed_point: Vector<4>,
-    /// Absolute apex height [m].
+    /// Absolute apex height (m).
     pub apex_height: f64,
     /// Gait metrics of the periodic stride.
     pub metrics: StrideMetrics,
@@ -182,6 +182,25 @@ pub const SHOOTING_TOLERANCE: Tolerance = Tolerance {
 
 /// The fixed point of the apex map by Newton shooting on z = (ẋ, h), from `guess` or from a
 /// start found by iterating the map (it converges: the orbits are stable).
+///
+/// # Example
+///
+/// The marathon limit cycle (Table III and Fig. 8 of the quartic paper: ẋ* = 5.461 m/s,
+/// T* = 346 ms, t_c = 176 ms, f_max = 1725.5 N):
+///
+/// ```
+/// use quartic_gait::analysis::fixed_point;
+/// use quartic_gait::model::running::RunningParams;
+///
+/// let lc = fixed_point(RunningParams::marathon(), None)?;
+/// assert!(lc.residual < 1e-10);
+/// assert_eq!(lc.fixed_point[3], 0.0); // the apex: ẏ = 0
+/// assert!((lc.fixed_point[1] - 5.4632).abs() < 1e-4);
+/// assert!((lc.metrics.period - 0.34642).abs() < 1e-5);
+/// assert!((lc.metrics.contact_time - 0.17605).abs() < 1e-5);
+/// assert!((lc.metrics.peak_force - 1726.8).abs() < 0.1);
+/// # Ok::<(), quartic_gait::analysis::AnalysisError>(())
+/// ```
 pub fn fixed_point(
     params: RunningParams,
     guess: Option<(f64, f64)>,

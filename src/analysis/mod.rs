@@ -28,7 +28,7 @@ pub enum AnalysisError {
     Sim(#[from] SimError),
     /// The iterated map did not converge.
     #[error(
-        "no convergence within {strides} strides (last return moved by {error:e}; raise --max-strides or check the parameters)"
+        "no convergence within {strides} strides (last return moved by {error:e}; raise `max_strides` or check the parameters)"
     )]
     NotConverged {
         /// Strides run.
@@ -51,9 +51,9 @@ pub enum AnalysisError {
         "singular Newton step at speed {speed} m/s, apex height {height} m (a multiplier is 1: the orbit is not isolated)"
     )]
     SingularJacobian {
-        /// Forward speed of the iterate [m/s].
+        /// Forward speed of the iterate (m/s).
         speed: f64,
-        /// Apex height of the iterate [m].
+        /// Apex height of the iterate (m).
         height: f64,
     },
     /// The stability analysis failed (grazing contact, missing crossing).

@@ -29,7 +29,7 @@ pub struct GaitBagSpec {
     pub params: RunningParams,
     /// Strides (apex events) to record; the bag ends with the tick holding the last apex.
     pub strides: usize,
-    /// Tick rate [Hz] (the node's `rate_hz`).
+    /// Tick rate (Hz; the node's `rate_hz`).
     pub rate_hz: f64,
     /// `header.frame_id` of every stamped message (the node's `world_frame`).
     pub world_frame: String,
@@ -191,7 +191,7 @@ pub fn record(
     options: BagOptions,
 ) -> Result<GaitBagSummary, RecordError> {
     if spec.strides == 0 {
-        return Err(RecordError::Sim("--strides must be at least 1".into()));
+        return Err(RecordError::Sim("`strides` must be at least 1".into()));
     }
     let start =
         ResetPoint::limit_cycle(spec.params).map_err(|e| RecordError::Sim(e.to_string()))?;

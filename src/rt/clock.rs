@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicI64, Ordering};
 
 use rustix::time::{ClockId, Timespec};
 
-/// Longest single wait, so the loop can notice a stop request [ns].
+/// Longest single wait, so the loop can notice a stop request (ns).
 pub const MAX_WAIT_NS: i64 = 50_000_000;
 
 /// A time source the loop sleeps on.
@@ -93,7 +93,7 @@ struct SimShared {
     waiter: std::sync::Mutex<Option<std::thread::Thread>>,
 }
 
-/// The writer's handle of a [`SimClock`]: stores each received `/clock` time [ns].
+/// The writer's handle of a [`SimClock`]: stores each received `/clock` time (ns).
 #[derive(Clone, Debug)]
 pub struct SimClockFeed(Arc<SimShared>);
 
@@ -119,7 +119,7 @@ impl SimClockFeed {
         (v != UNSET).then_some(v)
     }
 
-    /// The first simulated time received (the loop's origin) [ns], if any.
+    /// The first simulated time received, the loop's origin (ns), if any.
     pub fn origin_ns(&self) -> Option<i64> {
         let v = self.0.origin.load(Ordering::Acquire);
         (v != UNSET).then_some(v)
@@ -194,7 +194,7 @@ impl Clock for SimClock {
     }
 }
 
-/// The wall-clock (system) time now [ns since the Unix epoch], for stamping steady-clock runs.
+/// The wall-clock (system) time now (ns since the Unix epoch), for stamping steady-clock runs.
 pub fn system_time_ns() -> i64 {
     let ts = rustix::time::clock_gettime(ClockId::Realtime);
     ts.tv_sec
