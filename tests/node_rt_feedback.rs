@@ -9,7 +9,11 @@
 //! - `feedback: resync`: the template restarts from every measured apex (a RESYNC event, made
 //!   only in the template's flight), so its apexes are the robot's;
 //! - no measured state for 50 ms: the feedback goes stale, the template runs free, and comes
-//!   back when the states do.
+//!   back when the states do;
+//! - none of it allocates on the loop: a counting allocator sees no allocation in the loop's
+//!   ticks (measured states, apexes, δ, resyncs) after the first stride.
+
+mod common;
 
 use quartic_gait::analysis::regulation::SpeedController;
 use quartic_gait::integrate::Tolerance;
@@ -20,6 +24,10 @@ use quartic_gait::rt::{
     Target, TickRecord, rt_pair,
 };
 use quartic_gait::sim::{EventKind, Phase, RunningSim};
+
+// Counts per thread: only the thread under test counts.
+#[global_allocator]
+static GLOBAL: common::alloc::Counting = common::alloc::Counting;
 
 const RATE: f64 = 1000.0;
 /// Forward speed the robot loses at each touchdown (m/s): about 1 % of the speed, the order of
@@ -93,6 +101,8 @@ struct Run {
     ticks: Vec<TickRecord>,
     events: Vec<EventRecord>,
     robot: Robot,
+    /// Allocations inside the loop's ticks after the first second.
+    loop_allocations: usize,
 }
 
 /// `seconds` of the loop under `mode`, commanded to [`COMMAND`]; the robot is fed back unless
@@ -112,8 +122,13 @@ fn run(mode: FeedbackMode, seconds: f64, silent: impl Fn(f64) -> bool) -> (Run, 
     let mut ticks = Vec::new();
     let mut events = Vec::new();
     let mut delta = start.params.amplitude;
+    let mut loop_allocations = 0;
     for k in 0..(seconds * RATE) as u64 {
+        let before = common::alloc::allocations();
         core.run_due(core.deadline_ns(k));
+        if core.tick_time(k) > 1.0 {
+            loop_allocations += common::alloc::allocations() - before;
+        }
         while let Ok(r) = io.samples.pop() {
             delta = r.params.amplitude;
             ticks.push(r);
@@ -133,6 +148,7 @@ fn run(mode: FeedbackMode, seconds: f64, silent: impl Fn(f64) -> bool) -> (Run, 
             ticks,
             events,
             robot,
+            loop_allocations,
         },
         core,
         io,
@@ -208,6 +224,7 @@ fn speed_feedback_brings_the_robot_to_the_command() {
 #[test]
 fn resync_restarts_the_template_at_each_measured_apex_in_its_flight() {
     let (r, core, _) = run(FeedbackMode::Resync, 10.0, |_| false);
+    assert_eq!(r.loop_allocations, 0, "allocations in the loop's ticks");
     let resyncs: Vec<&EventRecord> = r.events.iter().filter(|e| e.resync.is_some()).collect();
     let n = RtStats::get(&core.stats().resyncs) as usize;
     assert_eq!(resyncs.len(), n);

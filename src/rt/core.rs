@@ -1,22 +1,23 @@
 //! The loop's work, without a thread or clock: [`RtCore::run_due`] processes every tick whose
 //! deadline has passed, so a test can drive it with any time sequence.
 
+mod faults;
 mod feedback_loop;
 
 use std::sync::Arc;
-use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::analysis::regulation::SpeedController;
 use crate::integrate::Tolerance;
 use crate::model::running::RunningParams;
-use crate::sim::{Event, EventBuffer, EventKind, EventSink, RunningSim, Sample, SimError};
+use crate::sim::{Event, EventBuffer, EventKind, EventSink, RunningSim, SimError};
 
 use super::command::{ResetPoint, Target};
 use super::feedback::{
     ApexDetector, FeedbackSettings, MeasuredApex, MeasuredRegulator, MeasuredState,
 };
 use super::handoff::{SlotReader, SlotWriter, latest_slot, queue};
-use crate::math::Vec2;
+use super::records::{EventRecord, TickRecord};
+use super::stats::RtStats;
 
 /// Most ticks processed in one [`RtCore::run_due`] call; the rest follow in the next call, so
 /// no tick is skipped, only delayed.
@@ -25,151 +26,6 @@ pub const MAX_CATCH_UP: u32 = 1000;
 const EVENTS_PER_TICK: usize = 16;
 /// Most simulator events in one tick before it is a fault (as `RunningSim::advance_to`).
 const MAX_EVENTS_PER_TICK: usize = 64;
-
-/// Why the loop reset the model.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Fault {
-    /// The centre of mass reached the floor (a `Fall` event).
-    Fell,
-    /// The stance never ended (no flight).
-    NoLiftoff,
-    /// The flight never touched down.
-    NeverTouchesDown,
-    /// The forward speed at an apex was not positive.
-    BackwardRunning,
-    /// Too many events in one tick (grazing contact).
-    TooManyEvents,
-    /// The integrator failed.
-    Integrate,
-    /// Invalid parameters or state.
-    Model,
-}
-
-impl Fault {
-    fn of(e: &SimError) -> Self {
-        match e {
-            SimError::Model(_) => Fault::Model,
-            SimError::Integrate(_) => Fault::Integrate,
-            SimError::NeverTouchesDown { .. } => Fault::NeverTouchesDown,
-            SimError::NoLiftoff { .. } => Fault::NoLiftoff,
-            SimError::BackwardRunning { .. } => Fault::BackwardRunning,
-            SimError::Fallen { .. } => Fault::Fell,
-            SimError::TooManyEvents { .. } => Fault::TooManyEvents,
-        }
-    }
-
-    /// A short description for logs.
-    pub fn describe(self) -> &'static str {
-        match self {
-            Fault::Fell => "the centre of mass reached the floor",
-            Fault::NoLiftoff => "the stance did not end (no flight)",
-            Fault::NeverTouchesDown => "the flight cannot touch down",
-            Fault::BackwardRunning => "the apex speed was not positive",
-            Fault::TooManyEvents => "too many events in one tick",
-            Fault::Integrate => "the stance integration failed",
-            Fault::Model => "invalid parameters or state",
-        }
-    }
-}
-
-/// One tick's output: the exact model state at t_k = k / rate_hz.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TickRecord {
-    /// Tick index k.
-    pub k: u64,
-    /// Model state at t_k (`sample.t` = t_k, seconds since the loop's origin).
-    pub sample: Sample,
-    /// Commanded forward speed (m/s).
-    pub commanded_speed: f64,
-    /// The model parameters of the stride in progress (δ as regulated for it).
-    pub params: RunningParams,
-    /// How late the wake-up that processed this tick was, after t_k (ns).
-    pub lateness_ns: i64,
-    /// Compute and hand-off time of this tick (ns).
-    pub compute_ns: u64,
-    /// Whether an earlier tick was processed by the same wake-up (this one was caught up).
-    pub caught_up: bool,
-}
-
-/// A gait event (touchdown, liftoff, apex, fall) at its exact time.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct EventRecord {
-    /// The event (`event.t` in seconds since the loop's origin; positions continue across
-    /// resets).
-    pub event: Event,
-    /// Set on the `Fall` event that a fault produced; the model was reset after it.
-    pub fault: Option<Fault>,
-    /// Set when the template restarted from the robot's measured apex (`event` is that apex,
-    /// of kind `Apex`): measured minus template state at the resync.
-    pub resync: Option<ResyncCorrection>,
-}
-
-/// Measured minus template centre of mass at a resync, in the sagittal plane (x, height).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ResyncCorrection {
-    /// Position correction (m).
-    pub position: Vec2,
-    /// Velocity correction (m/s).
-    pub velocity: Vec2,
-}
-
-/// Counters shared with the I/O side (relaxed atomics; the loop only increments).
-#[derive(Debug, Default)]
-pub struct RtStats {
-    /// Ticks processed.
-    pub ticks: AtomicU64,
-    /// Ticks processed by a wake-up later than the next tick's deadline (caught up).
-    pub overruns: AtomicU64,
-    /// Samples dropped because the sample queue was full.
-    pub sample_drops: AtomicU64,
-    /// Events dropped because the event queue or the per-tick buffer was full.
-    pub event_drops: AtomicU64,
-    /// Faults (falls and model errors), each followed by a reset.
-    pub faults: AtomicU64,
-    /// Parameter targets the model refused (should stay 0: the I/O side checks them first),
-    /// including a regulated δ outside (α, ℓ0) (the stride then keeps its δ).
-    pub refused_targets: AtomicU64,
-    /// Apexes at which the speed controller set δ for the coming stride.
-    pub regulated_strides: AtomicU64,
-    /// Measured states taken by the loop.
-    pub measured_samples: AtomicU64,
-    /// Measured states refused by the loop (not later than the one before).
-    pub measured_out_of_order: AtomicU64,
-    /// Apexes found in the measured states.
-    pub measured_apexes: AtomicU64,
-    /// Speed of the last measured apex (m/s), as `f64::to_bits` (NaN before the first).
-    pub measured_apex_speed: AtomicU64,
-    /// Times the feedback went stale (no measured state for `STALE_AFTER`).
-    pub feedback_stale: AtomicU64,
-    /// 1 while the feedback is live (a mode is set and measured states are fresh), else 0.
-    pub feedback_live: AtomicU64,
-    /// Resyncs made.
-    pub resyncs: AtomicU64,
-    /// Size of the last resync's position correction (m), as `f64::to_bits`.
-    pub resync_correction: AtomicU64,
-}
-
-impl RtStats {
-    fn new() -> Self {
-        let s = Self::default();
-        Self::set_f64(&s.measured_apex_speed, f64::NAN);
-        s
-    }
-    fn add(counter: &AtomicU64, n: u64) {
-        counter.fetch_add(n, Ordering::Relaxed);
-    }
-    fn set_f64(slot: &AtomicU64, v: f64) {
-        slot.store(v.to_bits(), Ordering::Relaxed);
-    }
-    /// Reads a counter.
-    pub fn get(counter: &AtomicU64) -> u64 {
-        counter.load(Ordering::Relaxed)
-    }
-    /// Reads a value stored as `f64::to_bits`.
-    pub fn get_f64(slot: &AtomicU64) -> f64 {
-        f64::from_bits(slot.load(Ordering::Relaxed))
-    }
-}
 
 /// Sizes of the hand-off queues.
 #[derive(Clone, Copy, Debug)]
@@ -432,65 +288,6 @@ impl RtCore {
         self.k += 1;
     }
 
-    /// Advances the model to `t`, resetting it to the limit cycle after a fall or a model
-    /// error (at most twice per tick: first to the latest reset point, then to the start one).
-    fn advance(&mut self, t: f64) {
-        for attempt in 0..3 {
-            self.buf.clear();
-            let result = self.advance_sim(t);
-            let mut fault = result.as_ref().err().map(Fault::of);
-            let mut fall_at = None;
-            for e in self.buf.iter() {
-                if e.kind == EventKind::Fall {
-                    fault = Some(Fault::Fell);
-                    fall_at = Some(*e);
-                }
-            }
-            self.forward_events();
-            let Some(fault) = fault else {
-                return;
-            };
-            // The state at the fault: the Fall event, or where the simulator stopped.
-            let at = match fall_at {
-                Some(e) => e,
-                None => {
-                    let s = self.sim.sample();
-                    Event {
-                        kind: EventKind::Fall,
-                        t: s.t,
-                        x: s.x,
-                        foot: s.foot,
-                        stride: s.stride,
-                        touchdown_angle: 0.0,
-                    }
-                }
-            };
-            self.emit_fall(at, fault);
-            RtStats::add(&self.stats.faults, 1);
-            let point = if attempt == 0 {
-                self.reset
-            } else {
-                self.fallback
-            };
-            let t0 = if at.t.is_finite() { at.t.min(t) } else { t };
-            match RunningSim::at_apex(
-                point.params,
-                t0,
-                point.speed,
-                point.height,
-                Tolerance::DEFAULT,
-            ) {
-                Ok(sim) => {
-                    self.x_offset += if at.x[0].is_finite() { at.x[0] } else { 0.0 };
-                    self.stride_offset += self.sim.stride() + 1;
-                    self.sim = sim;
-                    self.scheduled = point.params;
-                }
-                Err(_) => continue,
-            }
-        }
-    }
-
     /// `RunningSim::advance_to` event by event, so that at each apex (the state is there, in
     /// flight, the leg force zero) the speed controller, if any, sets δ for the coming stride
     /// before the simulator goes on: the result is the same whatever the tick grid.
@@ -566,16 +363,6 @@ impl RtCore {
                 push_event(&mut self.events, &self.stats, record);
             }
         }
-    }
-
-    fn emit_fall(&mut self, mut at: Event, fault: Fault) {
-        at.kind = EventKind::Fall;
-        let record = EventRecord {
-            event: self.shifted(at),
-            fault: Some(fault),
-            resync: None,
-        };
-        push_event(&mut self.events, &self.stats, record);
     }
 
     /// An event of the simulator in the loop's coordinates (positions and strides continue

@@ -26,13 +26,14 @@ pub mod command;
 mod core;
 pub mod feedback;
 pub mod handoff;
+mod records;
+mod stats;
 mod thread;
 
 pub use self::clock::{Clock, SimClock, SimClockFeed, SteadyClock};
 pub use self::command::{Rejection, ResetPoint, SpeedLimits, Target, check_amplitude, check_speed};
-pub use self::core::{
-    Capacities, EventRecord, Fault, MAX_CATCH_UP, ResyncCorrection, RtCore, RtIo, RtStats,
-    TickRecord, rt_pair,
-};
+pub use self::core::{Capacities, MAX_CATCH_UP, RtCore, RtIo, rt_pair};
 pub use self::feedback::{FeedbackMode, FeedbackSettings, MeasuredState};
+pub use self::records::{EventRecord, Fault, ResyncCorrection, TickRecord};
+pub use self::stats::RtStats;
 pub use self::thread::{RtOptions, RtThread, apply_rt_options};

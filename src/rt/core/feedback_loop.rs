@@ -1,10 +1,12 @@
 //! The loop's half of the robot feedback ([`crate::rt::feedback`]): taking measured states at
 //! each tick, acting on measured apexes, and restarting the template from one (resync).
 
-use super::{EventRecord, ResyncCorrection, RtCore, RtStats};
+use super::RtCore;
 use crate::integrate::Tolerance;
 use crate::math::Vec2;
 use crate::rt::feedback::{Detection, FeedbackMode, MeasuredApex, STALE_AFTER, resync_deadline};
+use crate::rt::records::{EventRecord, ResyncCorrection};
+use crate::rt::stats::RtStats;
 use crate::sim::{Event, EventKind, Phase, RunningSim};
 
 impl RtCore {

@@ -1,0 +1,93 @@
+//! What the loop hands over: the state of each tick, each gait event at its located time, and
+//! why the model was reset (a fault) or restarted from the robot (a resync).
+
+use crate::math::Vec2;
+use crate::model::running::RunningParams;
+use crate::sim::{Event, Sample, SimError};
+
+/// Why the loop reset the model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fault {
+    /// The centre of mass reached the floor (a `Fall` event).
+    Fell,
+    /// The stance never ended (no flight).
+    NoLiftoff,
+    /// The flight never touched down.
+    NeverTouchesDown,
+    /// The forward speed at an apex was not positive.
+    BackwardRunning,
+    /// Too many events in one tick (grazing contact).
+    TooManyEvents,
+    /// The integrator failed.
+    Integrate,
+    /// Invalid parameters or state.
+    Model,
+}
+
+impl Fault {
+    pub(super) fn of(e: &SimError) -> Self {
+        match e {
+            SimError::Model(_) => Fault::Model,
+            SimError::Integrate(_) => Fault::Integrate,
+            SimError::NeverTouchesDown { .. } => Fault::NeverTouchesDown,
+            SimError::NoLiftoff { .. } => Fault::NoLiftoff,
+            SimError::BackwardRunning { .. } => Fault::BackwardRunning,
+            SimError::Fallen { .. } => Fault::Fell,
+            SimError::TooManyEvents { .. } => Fault::TooManyEvents,
+        }
+    }
+
+    /// A short description for logs.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Fault::Fell => "the centre of mass reached the floor",
+            Fault::NoLiftoff => "the stance did not end (no flight)",
+            Fault::NeverTouchesDown => "the flight cannot touch down",
+            Fault::BackwardRunning => "the apex speed was not positive",
+            Fault::TooManyEvents => "too many events in one tick",
+            Fault::Integrate => "the stance integration failed",
+            Fault::Model => "invalid parameters or state",
+        }
+    }
+}
+
+/// One tick's output: the exact model state at t_k = k / rate_hz.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TickRecord {
+    /// Tick index k.
+    pub k: u64,
+    /// Model state at t_k (`sample.t` = t_k, seconds since the loop's origin).
+    pub sample: Sample,
+    /// Commanded forward speed (m/s).
+    pub commanded_speed: f64,
+    /// The model parameters of the stride in progress (δ as regulated for it).
+    pub params: RunningParams,
+    /// How late the wake-up that processed this tick was, after t_k (ns).
+    pub lateness_ns: i64,
+    /// Compute and hand-off time of this tick (ns).
+    pub compute_ns: u64,
+    /// Whether an earlier tick was processed by the same wake-up (this one was caught up).
+    pub caught_up: bool,
+}
+
+/// A gait event (touchdown, liftoff, apex, fall) at its exact time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EventRecord {
+    /// The event (`event.t` in seconds since the loop's origin; positions continue across
+    /// resets).
+    pub event: Event,
+    /// Set on the `Fall` event that a fault produced; the model was reset after it.
+    pub fault: Option<Fault>,
+    /// Set when the template restarted from the robot's measured apex (`event` is that apex,
+    /// of kind `Apex`): measured minus template state at the resync.
+    pub resync: Option<ResyncCorrection>,
+}
+
+/// Measured minus template centre of mass at a resync, in the sagittal plane (x, height).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ResyncCorrection {
+    /// Position correction (m).
+    pub position: Vec2,
+    /// Velocity correction (m/s).
+    pub velocity: Vec2,
+}
