@@ -3,6 +3,9 @@
 //! Ours are embedded from the package's `msg/` folder. The standard ones are the ROS 2 Jazzy
 //! definitions, fields, constants, defaults and order exact; their long comments are shortened
 //! (comments do not enter the type hash).
+//!
+//! One concept in one file, however long: the texts are data, one constant per type, and the
+//! table [`ALL`] that names them.
 
 /// `quartic_gait/msg/GaitState`.
 pub const QUARTIC_GAIT_GAIT_STATE: &str = include_str!("../../msg/GaitState.msg");
