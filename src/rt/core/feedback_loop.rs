@@ -68,8 +68,11 @@ impl RtCore {
         if fb.settings.mode == FeedbackMode::Speed && self.sim.phase() == Phase::Flight {
             // The template's coming stance is the robot's next one (the phases are close):
             // δ now, in flight, where it cannot make the leg force jump.
-            if let Some(d) = self.feedback.delta.take() {
-                let _ = self.set_stride_amplitude(d);
+            if let Some(d) = self.feedback.delta.take()
+                && self.set_stride_amplitude(d).is_err()
+            {
+                // The stride keeps its δ; counted like any δ the model refuses.
+                RtStats::add(&self.stats.refused_targets, 1);
             }
             return;
         }
