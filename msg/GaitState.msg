@@ -14,8 +14,9 @@
 # along the leg, pushing the body away from the foot (eq. (15) of the quartic paper). In flight,
 # place the leg along the VBLA direction of the robot's own CoM velocity v (eq. (13)):
 #   o = (1 - vbla_mu) * v - vbla_mu * gravity * z_hat,   foot = com + rest_length * o / |o|
-# Take the values at your own touchdown and hold them through the stance: the node changes
-# amplitude at the template's apex, which need not fall in your flight.
+# Take the values at your own touchdown and hold them through the stance, with robot_amplitude
+# for delta: the node changes amplitude at the template's apex, which need not fall in your
+# flight, while robot_amplitude is the delta chosen for your own coming stance.
 
 # Gait phase.
 uint8 PHASE_FLIGHT=0
@@ -70,3 +71,7 @@ float64 gravity
 float64 commanded_speed
 # Forward speed at the last apex [m/s].
 float64 last_apex_speed
+# The amplitude delta for the robot's coming stance [m]: with feedback (speed, resync) and speed
+# regulation on, the regulator's delta for the stride that starts at the robot's last measured
+# apex, set at that apex whatever the template's phase; otherwise equal to amplitude.
+float64 robot_amplitude

@@ -49,6 +49,7 @@ fn model() -> RunningParams {
 struct Robot {
     sim: RunningSim,
     apexes: Vec<(f64, f64)>,
+    touchdowns: Vec<f64>,
 }
 
 impl Robot {
@@ -64,6 +65,7 @@ impl Robot {
         Self {
             sim,
             apexes: Vec::new(),
+            touchdowns: Vec::new(),
         }
     }
 
@@ -79,6 +81,7 @@ impl Robot {
             };
             match e.kind {
                 EventKind::Touchdown => {
+                    self.touchdowns.push(e.t);
                     self.sim.push(Vec2::new(-IMPACT_LOSS, 0.0)).expect("impact")
                 }
                 EventKind::Apex => self.apexes.push((e.t, e.x[1])),
@@ -130,7 +133,7 @@ fn run(mode: FeedbackMode, seconds: f64, silent: impl Fn(f64) -> bool) -> (Run, 
             loop_allocations += common::alloc::allocations() - before;
         }
         while let Ok(r) = io.samples.pop() {
-            delta = r.params.amplitude;
+            delta = r.robot_amplitude;
             ticks.push(r);
         }
         while let Ok(e) = io.events.pop() {
@@ -206,6 +209,28 @@ fn speed_feedback_brings_the_robot_to_the_command() {
     for (t, v) in r.robot.apexes.iter().rev().take(10) {
         assert!((v - COMMAND).abs() < 0.01 * COMMAND, "apex at {t}: {v}");
     }
+    // δ for the robot's stance is published at its measured apex (within the detection delay
+    // of a sample or two) and held to its touchdown, whatever the template's phase.
+    let at = |t: f64| {
+        r.ticks
+            .iter()
+            .find(|k| k.sample.t >= t)
+            .map(|k| k.robot_amplitude)
+            .expect("a tick")
+    };
+    let mut checked = 0;
+    for &(ta, _) in r.robot.apexes.iter().filter(|(t, _)| *t > 2.0) {
+        let Some(&td) = r.robot.touchdowns.iter().find(|&&td| td > ta) else {
+            continue;
+        };
+        assert_eq!(
+            at(ta + 0.003),
+            at(td - 0.001),
+            "δ changed between apex {ta} and touchdown {td}"
+        );
+        checked += 1;
+    }
+    assert!(checked > 40, "{checked}");
     let st = core.stats();
     assert_eq!(RtStats::get(&st.feedback_live), 1);
     assert_eq!(RtStats::get(&st.feedback_stale), 0);

@@ -114,7 +114,8 @@ fn gait_state(g: &mut Gen) -> GaitState {
         vbla_mu: g.f(),
         gravity: g.f(),
         commanded_speed: g.f(),
-        last_apex_speed: f64::MAX,
+        last_apex_speed: g.f(),
+        robot_amplitude: f64::MAX,
     }
 }
 
@@ -783,8 +784,8 @@ fn gait_state_cdr_layout_by_hand() {
     assert_eq!(body[18], 1);
     assert_eq!(body[19..24], [0; 5]);
     assert_eq!(body[24..32], 0x0102_0304_0506_0708u64.to_le_bytes());
-    // Then 9 + 3 + 3 + 10 float64 (com, vel, foot, 3 leg, force, 10 impedance/speeds).
-    assert_eq!(body.len(), 32 + 8 * (9 + 3 + 3 + 10));
+    // Then 9 + 3 + 3 + 11 float64 (com, vel, foot, 3 leg, force, 11 impedance/speeds).
+    assert_eq!(body.len(), 32 + 8 * (9 + 3 + 3 + 11));
     assert_eq!(body[body.len() - 8..], f64::MAX.to_le_bytes());
 }
 
@@ -887,7 +888,7 @@ fn known_jazzy_type_hashes() {
     // Ours, pinned: a change here is an interface change of the package (update deliberately).
     assert_eq!(
         GaitState::type_hash().unwrap(),
-        "RIHS01_5b9c16cf5019deb3a83db7ba103e091edf721db3f81e0bbfc11d503d9a4ef3e1"
+        "RIHS01_332e1360cdd89a9525187e488afa954f9e67e7c1fb2d09bcf55777df484afcc8"
     );
     assert_eq!(
         GaitEvent::type_hash().unwrap(),

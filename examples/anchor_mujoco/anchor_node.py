@@ -269,9 +269,11 @@ def diag_values(msg) -> dict:
 
 def stride_params_of(m) -> StrideParams:
     """The template parameters a gait_state (cdr.GaitStateView) carries: the impedance law
-    and the leg placement."""
+    and the leg placement. δ is `robot_amplitude`, the one the node chose at this robot's last
+    measured apex for its coming stance (the template's own `amplitude` changes at the
+    template's apex, which need not come before the robot's touchdown)."""
     return StrideParams(leg_length=m.rest_length, stiffness=m.stiffness,
-                        damping=m.damping_coefficient, amplitude=m.amplitude,
+                        damping=m.damping_coefficient, amplitude=m.robot_amplitude,
                         vbla_mu=m.vbla_mu, gravity=m.gravity)
 
 

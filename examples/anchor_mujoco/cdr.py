@@ -79,14 +79,15 @@ class OdometryWriter:
         return bytes(buf)
 
 
-# quartic_gait/msg/GaitState after its header: uint8 phase, uint64 stride_index, then 25
+# quartic_gait/msg/GaitState after its header: uint8 phase, uint64 stride_index, then 26
 # float64 in this order (msg/GaitState.msg).
 GAIT_STATE_FLOATS = (
     "com_x", "com_y", "com_z", "vel_x", "vel_y", "vel_z", "foot_x", "foot_y", "foot_z",
     "leg_length", "compression", "compression_rate", "force_x", "force_y", "force_z",
     "rest_length", "stiffness", "damping", "amplitude", "energy_regulation",
-    "damping_coefficient", "vbla_mu", "gravity", "commanded_speed", "last_apex_speed")
-_GS = struct.Struct("<25d")
+    "damping_coefficient", "vbla_mu", "gravity", "commanded_speed", "last_apex_speed",
+    "robot_amplitude")
+_GS = struct.Struct("<26d")
 
 
 class GaitStateView:

@@ -211,15 +211,15 @@ def test_cdr_gait_state_parse():
     """The fixed-layout parser against a hand-built CDR GaitState (any frame_id length)."""
     import struct
     for frame in ("odom", "w", "world_frame_x"):
-        vals = [0.5 + i for i in range(25)]
+        vals = [0.5 + i for i in range(26)]
         raw = frame.encode() + b"\x00"
         body = struct.pack("<iII", 12, 345, len(raw)) + raw
         body += b"\x01"                                 # phase
         body += b"\x00" * ((-len(body)) % 8)            # align uint64
-        body += struct.pack("<Q", 77) + struct.pack("<25d", *vals)
+        body += struct.pack("<Q", 77) + struct.pack("<26d", *vals)
         v = cdr.parse_gait_state(cdr.ENCAPSULATION + body)
         assert (v.stamp_ns, v.frame_id, v.phase, v.stride_index) == (12_000_000_345, frame, 1, 77)
-        assert v.floats == tuple(vals) and v.amplitude == vals[18]
+        assert v.floats == tuple(vals) and v.amplitude == vals[18] and v.robot_amplitude == vals[25]
 
 
 def test_cdr_matches_rclpy():
@@ -245,6 +245,8 @@ def test_cdr_matches_rclpy():
     g.header.frame_id, g.header.stamp.sec, g.header.stamp.nanosec = "odom", 7, 9
     g.phase, g.stride_index = 1, 42
     g.com_position.z, g.force.x, g.amplitude, g.last_apex_speed = 0.92, -3.0, 0.1215, 5.46
+    g.robot_amplitude = 0.1301
     v = cdr.parse_gait_state(ser.serialize_message(g))
     assert (v.stamp_ns, v.frame_id, v.phase, v.stride_index) == (7_000_000_009, "odom", 1, 42)
     assert (v.com_z, v.force_x, v.amplitude, v.last_apex_speed) == (0.92, -3.0, 0.1215, 5.46)
+    assert v.robot_amplitude == 0.1301

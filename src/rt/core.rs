@@ -100,6 +100,8 @@ struct FeedbackState {
     live: bool,
     /// δ for the next template stride, from the last measured apex.
     delta: Option<f64>,
+    /// δ for the robot's coming stance, from the last measured apex (published at once).
+    robot_delta: Option<f64>,
     /// A resync to make at the template's next flight tick, and its deadline.
     resync: Option<(MeasuredApex, f64)>,
 }
@@ -277,6 +279,7 @@ impl RtCore {
             sample,
             commanded_speed: self.commanded_speed,
             params: *self.sim.params(),
+            robot_amplitude: self.robot_amplitude(),
             lateness_ns,
             compute_ns,
             caught_up,

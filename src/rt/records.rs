@@ -62,6 +62,9 @@ pub struct TickRecord {
     pub commanded_speed: f64,
     /// The model parameters of the stride in progress (δ as regulated for it).
     pub params: RunningParams,
+    /// δ for the robot's coming stance (m): with live feedback under speed regulation, the δ set
+    /// at the robot's last measured apex; else `params.amplitude`.
+    pub robot_amplitude: f64,
     /// How late the wake-up that processed this tick was, after t_k (ns).
     pub lateness_ns: i64,
     /// Compute and hand-off time of this tick (ns).

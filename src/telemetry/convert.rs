@@ -57,6 +57,7 @@ pub fn tick_messages(
         r.params.stiffness,
         r.params.vbla_mu,
         r.params.gravity,
+        r.robot_amplitude,
     ];
     if numbers.iter().any(|v| !v.is_finite()) {
         return None;
@@ -114,6 +115,7 @@ pub fn tick_messages(
         gravity: r.params.gravity,
         commanded_speed: r.commanded_speed,
         last_apex_speed: finite_or_zero(s.last_apex_speed),
+        robot_amplitude: r.robot_amplitude,
     };
     Some((wrench, odom, state))
 }

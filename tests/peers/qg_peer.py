@@ -218,6 +218,7 @@ class GaitState(IdlStruct, typename=dds("quartic_gait", "GaitState")):
     gravity: t.float64
     commanded_speed: t.float64
     last_apex_speed: t.float64
+    robot_amplitude: t.float64
 
 
 @dataclass

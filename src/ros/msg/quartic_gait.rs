@@ -48,6 +48,9 @@ pub struct GaitState {
     pub commanded_speed: f64,
     /// Forward speed at the last apex (m/s).
     pub last_apex_speed: f64,
+    /// δ for the robot's coming stance (m): the speed regulator's δ at the robot's last measured
+    /// apex with feedback on, else `amplitude`.
+    pub robot_amplitude: f64,
 }
 ros_message!(
     GaitState,

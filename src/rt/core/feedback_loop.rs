@@ -39,6 +39,7 @@ impl RtCore {
         }
         if !live {
             fb.delta = None;
+            fb.robot_delta = None;
             fb.resync = None;
         }
         if fb.settings.mode == FeedbackMode::None {
@@ -60,10 +61,11 @@ impl RtCore {
             return;
         }
         if let Some(ctl) = &self.controller {
-            fb.delta = Some(
-                fb.regulator
-                    .amplitude(ctl, &apex, fb.settings.integral_gain),
-            );
+            let d = fb
+                .regulator
+                .amplitude(ctl, &apex, fb.settings.integral_gain);
+            fb.delta = Some(d);
+            fb.robot_delta = Some(d);
         }
         if fb.settings.mode == FeedbackMode::Speed && self.sim.phase() == Phase::Flight {
             // The template's coming stance is the robot's next one (the phases are close):
@@ -81,6 +83,19 @@ impl RtCore {
             let touchdown = self.sim.touchdown_position().y - self.sim.floor();
             let deadline = resync_deadline(&apex, touchdown, self.sim.params().gravity);
             fb.resync = Some((apex, deadline));
+        }
+    }
+
+    /// δ for the robot's coming stance: the one chosen at its last measured apex while the
+    /// feedback is live and regulation on, else the template's own.
+    pub(super) fn robot_amplitude(&self) -> f64 {
+        match (
+            self.feedback.live,
+            self.feedback.robot_delta,
+            &self.controller,
+        ) {
+            (true, Some(d), Some(_)) => d,
+            _ => self.sim.params().amplitude,
         }
     }
 
