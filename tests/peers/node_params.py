@@ -1,5 +1,5 @@
-"""Parameter services: get / set / list / describe, in the Fast DDS request layout that
-ros2-client serves (requests in the rmw_cyclonedds_cpp layout get no answer; see README).
+"""Parameter services: get / set / list / describe, in the Fast DDS request layout (the node's
+default; ros/cyclone_params.py covers the rmw_cyclonedds_cpp layout).
 
 A rejected set says why; read-only parameters refuse run-time changes; an accepted model
 parameter reaches the gait at the next apex.
