@@ -19,4 +19,5 @@
     publish_tf: false        # /tf world_frame -> com
     feedback: none           # none | speed | resync: what the loop does with measured_odom
     feedback_integral_gain: 0.05   # k_I of the measured speed error, per stride
+    feedback_max_amplitude_step: 0.0   # slew limit on δ per measured stride, fraction of δ(v_c); 0 = none
     lifecycle: false         # a managed node: nothing runs until configure and activate

@@ -119,6 +119,7 @@ fn run(mode: FeedbackMode, seconds: f64, silent: impl Fn(f64) -> bool) -> (Run, 
     target.feedback = FeedbackSettings {
         mode,
         integral_gain: 0.3,
+        max_amplitude_step: 0.0,
     };
     io.targets.write(target);
     let mut robot = Robot::new(&start);

@@ -25,7 +25,8 @@ Node parameters (defaults, overridable with ``--node-param``): ``use_sim_time:=t
 ``energy_regulation:=30.0`` (NOTES.md: the robot's losses need that authority),
 ``amplitude:=0.12149`` (δ_ff of 5.46 m/s at ε = 30: the template starts on the marathon gait
 and the robot is released at its apex), ``feedback:=<--feedback>``,
-``feedback_integral_gain:=0.05``, ``world_frame:=odom``.
+``feedback_integral_gain:=0.05``, ``world_frame:=odom``; in force mode also
+``feedback_max_amplitude_step:=0.25``.
 
 Exit status: 0 when the run completed (a fall is a result, in the report), 2 when it could not
 run (node missing or silent, discovery failed), 130 when interrupted.
@@ -56,6 +57,11 @@ DEFAULT_NODE_PARAMS = {
     "feedback_integral_gain": "0.05",
     "world_frame": "odom",
 }
+
+# Force mode adds a slew limit on the regulator's δ: the leg then tracks a template whose
+# force stays within what a 3 kN leg gives after a speed step (NOTES.md, "Force mode and the
+# 5.8 → 4.6 m/s step"); impedance mode closes the law on its own leg and needs none.
+FORCE_NODE_PARAMS = {"feedback_max_amplitude_step": "0.25"}
 
 
 # Topics the recorder must be on before the run starts (the node's and the anchor's).
@@ -144,6 +150,8 @@ def stop_process(p: subprocess.Popen, grace: float = 5.0) -> int | None:
 def node_command(a, feedback: str) -> tuple[list[str], dict]:
     """The node's command line and its parameters (``--node-param`` overrides the defaults)."""
     params = dict(DEFAULT_NODE_PARAMS, feedback=feedback)
+    if a.control == "force":
+        params.update(FORCE_NODE_PARAMS)
     for item in a.node_param:
         k, _, v = item.partition(":=")
         if not v:

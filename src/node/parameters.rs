@@ -15,7 +15,7 @@ pub const READ_ONLY: [&str; 5] = [
 ];
 
 /// The node's own parameters (besides the model's [`PARAMETER_NAMES`]).
-pub const NODE_PARAMETERS: [&str; 11] = [
+pub const NODE_PARAMETERS: [&str; 12] = [
     "rate_hz",
     "world_frame",
     "use_sim_time",
@@ -26,6 +26,7 @@ pub const NODE_PARAMETERS: [&str; 11] = [
     "publish_tf",
     "feedback",
     "feedback_integral_gain",
+    "feedback_max_amplitude_step",
     "lifecycle",
 ];
 
@@ -57,7 +58,7 @@ pub struct NodeConfig {
     /// Publish `/tf` world_frame → `com`.
     pub publish_tf: bool,
     /// What the loop does with the robot's `measured_odom` (`feedback`,
-    /// `feedback_integral_gain`).
+    /// `feedback_integral_gain`, `feedback_max_amplitude_step`).
     pub feedback: FeedbackSettings,
     /// A managed (lifecycle) node: nothing runs until `configure` and `activate`.
     pub lifecycle: bool,
@@ -132,6 +133,10 @@ impl NodeConfig {
                 ParameterValue::String(self.feedback.mode.name().into()),
             ),
             ("feedback_integral_gain", d(self.feedback.integral_gain)),
+            (
+                "feedback_max_amplitude_step",
+                d(self.feedback.max_amplitude_step),
+            ),
             ("lifecycle", ParameterValue::Boolean(self.lifecycle)),
         ]
     }
@@ -194,6 +199,7 @@ impl NodeConfig {
                 })?
             }
             "feedback_integral_gain" => c.feedback.integral_gain = as_f64(name, value)?,
+            "feedback_max_amplitude_step" => c.feedback.max_amplitude_step = as_f64(name, value)?,
             "lifecycle" => c.lifecycle = as_bool(name, value)?,
             _ => return Err(format!("unknown parameter `{name}`")),
         }
@@ -241,6 +247,13 @@ impl NodeConfig {
         if !(k.is_finite() && (0.0..=10.0).contains(&k)) {
             return Err(format!(
                 "parameter `feedback_integral_gain` = {k} is invalid: must be in [0, 10] per stride"
+            ));
+        }
+        let r = self.feedback.max_amplitude_step;
+        if !(r.is_finite() && (0.0..=1.2).contains(&r)) {
+            return Err(format!(
+                "parameter `feedback_max_amplitude_step` = {r} is invalid: must be in [0, 1.2] \
+                 (a fraction of δ_ff per stride; 0 = no limit)"
             ));
         }
         check_frame_id(&self.world_frame).map_err(|why| {
@@ -360,6 +373,17 @@ mod tests {
             c.with_at_run_time("amplitude", &ParameterValue::Double(0.13))
                 .is_ok()
         );
+        for bad in [-0.1, 1.5, f64::NAN] {
+            assert!(
+                c.with("feedback_max_amplitude_step", &ParameterValue::Double(bad))
+                    .is_err_and(|e| e.contains("[0, 1.2]")),
+                "{bad}"
+            );
+        }
+        let slew = c
+            .with_at_run_time("feedback_max_amplitude_step", &ParameterValue::Double(0.25))
+            .expect("settable at run time");
+        assert_eq!(slew.feedback.max_amplitude_step, 0.25);
     }
 
     #[test]

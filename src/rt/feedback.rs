@@ -75,6 +75,12 @@ pub struct FeedbackSettings {
     /// Integral gain k_I of the measured speed error, per stride (dimensionless: a gain of 1
     /// removes a constant error in one stride on the template's own sensitivity).
     pub integral_gain: f64,
+    /// Largest change of δ from one measured stride to the next, as a fraction of the
+    /// feed-forward δ_ff; 0 leaves it unlimited. A robot that tracks the template's force needs
+    /// it: after a large speed step the deadbeat δ sits on its limit, and the template's stride
+    /// then asks more force than a saturating leg gives (or a pull), which throws the robot out
+    /// of the template's basin.
+    pub max_amplitude_step: f64,
 }
 
 /// Default k_I: on a MuJoCo monopod at ε = 30 (examples/anchor_mujoco), 0.05 settles command
@@ -86,6 +92,7 @@ impl Default for FeedbackSettings {
         Self {
             mode: FeedbackMode::None,
             integral_gain: DEFAULT_INTEGRAL_GAIN,
+            max_amplitude_step: 0.0,
         }
     }
 }
@@ -186,10 +193,12 @@ impl ApexDetector {
 /// The measured-apex speed regulator: the controller's one-step deadbeat δ for the measured
 /// apex (on the template's linearized apex map) plus an integral of the measured speed error,
 /// I ← I + k_I·(v_c − v_m)/b with b = ∂v'/∂δ, limited to ±[`MAX_INTEGRAL`]·δ_ff; the sum is
-/// limited as the controller's own correction, δ ∈ δ_ff·(1 ± 0.6), and δ ≥ 1.1·α.
+/// limited as the controller's own correction, δ ∈ δ_ff·(1 ± 0.6), and δ ≥ 1.1·α; with
+/// [`FeedbackSettings::max_amplitude_step`] r > 0, also |δ − δ_prev| ≤ r·δ_ff (a slew limit).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct MeasuredRegulator {
     integral: f64,
+    last: Option<f64>,
 }
 
 impl MeasuredRegulator {
@@ -198,13 +207,25 @@ impl MeasuredRegulator {
         self.integral
     }
 
-    /// Forgets the integral (feedback off).
+    /// Forgets the integral and the last δ (feedback off).
     pub fn reset(&mut self) {
         self.integral = 0.0;
+        self.last = None;
+    }
+
+    /// Forgets the last δ (the feedback lapsed: the template's own regulator chose δ since).
+    pub fn forget_last(&mut self) {
+        self.last = None;
     }
 
     /// δ for the stride that starts at the measured apex.
-    pub fn amplitude(&mut self, ctl: &SpeedController, apex: &MeasuredApex, gain: f64) -> f64 {
+    pub fn amplitude(
+        &mut self,
+        ctl: &SpeedController,
+        apex: &MeasuredApex,
+        settings: &FeedbackSettings,
+    ) -> f64 {
+        let gain = settings.integral_gain;
         let g = ctl.gait();
         let d_ff = g.params.amplitude;
         let b = g.stability.amplitude_sensitivity[0];
@@ -215,8 +236,16 @@ impl MeasuredRegulator {
             self.integral = (self.integral + step).clamp(-i_lim, i_lim);
         }
         let deadbeat = ctl.amplitude(apex.speed, apex.height);
-        let delta = (deadbeat + self.integral).clamp(d_ff - lim, d_ff + lim);
-        delta.max(g.params.alpha() * 1.1)
+        let mut delta = (deadbeat + self.integral).clamp(d_ff - lim, d_ff + lim);
+        let r = settings.max_amplitude_step;
+        if let Some(prev) = self.last
+            && r > 0.0
+        {
+            delta = delta.clamp(prev - r * d_ff, prev + r * d_ff);
+        }
+        let delta = delta.max(g.params.alpha() * 1.1);
+        self.last = Some(delta);
+        delta
     }
 }
 
@@ -310,6 +339,14 @@ mod tests {
         assert_eq!(n, 1);
     }
 
+    fn gain(integral_gain: f64) -> FeedbackSettings {
+        FeedbackSettings {
+            mode: FeedbackMode::Speed,
+            integral_gain,
+            max_amplitude_step: 0.0,
+        }
+    }
+
     #[test]
     fn the_integral_removes_a_steady_speed_deficit() {
         let p = RunningParams::marathon();
@@ -323,7 +360,7 @@ mod tests {
         };
         // At the fixed point the deadbeat δ is the feed-forward one and the integral stays 0.
         let mut r = MeasuredRegulator::default();
-        let d0 = r.amplitude(&ctl, &apex(g.cycle.fixed_point[1]), 0.3);
+        let d0 = r.amplitude(&ctl, &apex(g.cycle.fixed_point[1]), &gain(0.3));
         assert!((d0 - g.params.amplitude).abs() < 1e-9, "{d0}");
         assert!(r.integral().abs() < 1e-9);
         // A robot that stays 1 % slow: the integral grows each stride by k_I·Δv/b, up to its limit.
@@ -331,7 +368,7 @@ mod tests {
         let mut r = MeasuredRegulator::default();
         let mut last = 0.0;
         for k in 1..=5 {
-            r.amplitude(&ctl, &apex(4.95), 0.3);
+            r.amplitude(&ctl, &apex(4.95), &gain(0.3));
             let expect = (k as f64 * 0.3 * 0.05 / b).min(MAX_INTEGRAL * g.params.amplitude);
             assert!((r.integral() - expect).abs() < 1e-12, "stride {k}");
             assert!(r.integral() >= last);
@@ -340,10 +377,56 @@ mod tests {
         // Limits: δ stays within δ_ff·(1 ± 0.6) whatever the error.
         let mut r = MeasuredRegulator::default();
         for _ in 0..100 {
-            let d = r.amplitude(&ctl, &apex(1.0), 5.0);
+            let d = r.amplitude(&ctl, &apex(1.0), &gain(5.0));
             assert!(d <= g.params.amplitude * 1.6 + 1e-12);
         }
         assert!((r.integral() - MAX_INTEGRAL * g.params.amplitude).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_slew_limit_bounds_each_strides_change_of_delta() {
+        // A 5.8 → 4.6 m/s command step seen from the robot's apex: unlimited, the deadbeat δ
+        // jumps to its floor at once; with r = 0.25 it moves at most 0.25·δ_ff per stride and
+        // reaches the unlimited value in a few strides.
+        let p = RunningParams::marathon();
+        let mut ctl = SpeedController::new(&p, 5.8).expect("controller");
+        let h = ctl.gait().cycle.apex_height;
+        let at = |speed| MeasuredApex {
+            t: 0.0,
+            x: 0.0,
+            speed,
+            height: h,
+        };
+        let limited = FeedbackSettings {
+            max_amplitude_step: 0.25,
+            ..gain(0.0)
+        };
+        let mut free = MeasuredRegulator::default();
+        let mut slew = MeasuredRegulator::default();
+        let d58 = free.amplitude(&ctl, &at(5.8), &gain(0.0));
+        assert_eq!(slew.amplitude(&ctl, &at(5.8), &limited), d58);
+        ctl.command(4.6).expect("command");
+        let d_ff = ctl.gait().params.amplitude;
+        let jump = free.amplitude(&ctl, &at(5.8), &gain(0.0));
+        assert!((d58 - jump) > 0.5 * d_ff, "{d58} → {jump}");
+        let mut prev = d58;
+        let mut strides = 0;
+        loop {
+            let d = slew.amplitude(&ctl, &at(5.8), &limited);
+            assert!((d - prev).abs() <= 0.25 * d_ff + 1e-15, "{prev} → {d}");
+            strides += 1;
+            prev = d;
+            if d == jump || strides > 10 {
+                break;
+            }
+        }
+        assert!((2..=6).contains(&strides), "{strides}");
+        // Forgetting the last δ (feedback lapsed) lets the next one go anywhere.
+        slew.amplitude(&ctl, &at(5.8), &limited);
+        slew.forget_last();
+        ctl.command(5.8).expect("command");
+        let back = slew.amplitude(&ctl, &at(5.8), &limited);
+        assert!((back - d58).abs() < 1e-9 * d58, "{back} vs {d58}");
     }
 
     #[test]

@@ -38,6 +38,7 @@ impl RtCore {
             fb.detector.reset();
         }
         if !live {
+            fb.regulator.forget_last();
             fb.delta = None;
             fb.robot_delta = None;
             fb.resync = None;
@@ -61,9 +62,7 @@ impl RtCore {
             return;
         }
         if let Some(ctl) = &self.controller {
-            let d = fb
-                .regulator
-                .amplitude(ctl, &apex, fb.settings.integral_gain);
+            let d = fb.regulator.amplitude(ctl, &apex, &fb.settings);
             fb.delta = Some(d);
             fb.robot_delta = Some(d);
         }
