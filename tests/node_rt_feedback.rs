@@ -111,6 +111,17 @@ struct Run {
 /// `seconds` of the loop under `mode`, commanded to [`COMMAND`]; the robot is fed back unless
 /// `silent(t)`.
 fn run(mode: FeedbackMode, seconds: f64, silent: impl Fn(f64) -> bool) -> (Run, RtCore, RtIo) {
+    run_with(mode, seconds, silent, 0.0, None)
+}
+
+/// [`run`] with the slew limit `max_amplitude_step` and, if given, a new command `(t, v)`.
+fn run_with(
+    mode: FeedbackMode,
+    seconds: f64,
+    silent: impl Fn(f64) -> bool,
+    max_amplitude_step: f64,
+    step: Option<(f64, f64)>,
+) -> (Run, RtCore, RtIo) {
     let m = model();
     let start = ResetPoint::limit_cycle(m).expect("limit cycle");
     let (mut core, mut io) = rt_pair(start, start.speed, RATE, Default::default()).expect("core");
@@ -119,9 +130,10 @@ fn run(mode: FeedbackMode, seconds: f64, silent: impl Fn(f64) -> bool) -> (Run, 
     target.feedback = FeedbackSettings {
         mode,
         integral_gain: 0.3,
-        max_amplitude_step: 0.0,
+        max_amplitude_step,
     };
     io.targets.write(target);
+    let mut step = step;
     let mut robot = Robot::new(&start);
     let mut ticks = Vec::new();
     let mut events = Vec::new();
@@ -142,6 +154,14 @@ fn run(mode: FeedbackMode, seconds: f64, silent: impl Fn(f64) -> bool) -> (Run, 
             events.push(e);
         }
         let t = core.tick_time(k);
+        if let Some((ts, v)) = step
+            && t >= ts
+        {
+            let mut next = Target::regulated(SpeedController::new(&m, v).expect("reachable"));
+            next.feedback = target.feedback;
+            io.targets.write(next);
+            step = None;
+        }
         let s = robot.step(t, delta);
         if !silent(t) {
             io.measured.push(s).expect("queue has room");
@@ -245,6 +265,69 @@ fn speed_feedback_brings_the_robot_to_the_command() {
             .iter()
             .all(|t| t.sample.x.iter().all(|v| v.is_finite()))
     );
+}
+
+#[test]
+fn the_slew_limit_bounds_the_robots_delta_from_stride_to_stride() {
+    // A 5.3 → 4.6 m/s step at 8 s: unlimited, δ(robot) jumps by more than half of δ(4.6) in one
+    // stride; with the limit r = 0.25 no stride changes it by more than r·δ(v_c), and the robot
+    // still settles within 1 % of the new command.
+    const NEW: f64 = 4.6;
+    let d_ff = SpeedController::new(&model(), NEW)
+        .expect("reachable")
+        .gait()
+        .params
+        .amplitude;
+    let d53 = SpeedController::new(&model(), COMMAND)
+        .expect("reachable")
+        .gait()
+        .params
+        .amplitude;
+    // (time, change) at every change of the published δ(robot).
+    let changes = |r: &Run| -> Vec<(f64, f64)> {
+        r.ticks
+            .windows(2)
+            .filter(|w| w[1].robot_amplitude != w[0].robot_amplitude)
+            .map(|w| {
+                (
+                    w[1].sample.t,
+                    (w[1].robot_amplitude - w[0].robot_amplitude).abs(),
+                )
+            })
+            .collect()
+    };
+    let largest = |c: &[(f64, f64)], after: f64| {
+        c.iter()
+            .filter(|(t, _)| *t > after)
+            .map(|(_, d)| *d)
+            .fold(0.0, f64::max)
+    };
+    let (free, _, _) = run_with(FeedbackMode::Speed, 20.0, |_| false, 0.0, Some((8.0, NEW)));
+    let (slew, core, _) = run_with(FeedbackMode::Speed, 20.0, |_| false, 0.25, Some((8.0, NEW)));
+    let (free, slew_c) = (changes(&free), changes(&slew));
+    println!(
+        "largest δ change per stride after the step: {:.3} δ(4.6) unlimited, {:.3} δ(4.6) with r = 0.25",
+        largest(&free, 8.0) / d_ff,
+        largest(&slew_c, 8.0) / d_ff
+    );
+    assert!(largest(&free, 8.0) > 0.5 * d_ff);
+    // The limit counts in the δ(v_c) of the command in force: δ(4.6) after the step, δ(5.3)
+    // before it.
+    assert!(largest(&slew_c, 8.0) <= 0.25 * d_ff + 1e-12);
+    assert!(largest(&slew_c, 0.0) <= 0.25 * d53 + 1e-12);
+    let late: Vec<f64> = slew
+        .robot
+        .apexes
+        .iter()
+        .filter(|(t, _)| *t > 16.0)
+        .map(|(_, v)| *v)
+        .collect();
+    assert!(late.len() > 5);
+    for v in late {
+        assert!((v - NEW).abs() < 0.01 * NEW, "{v}");
+    }
+    assert_eq!(slew.loop_allocations, 0);
+    assert!(RtStats::get(&core.stats().regulated_strides) > 40);
 }
 
 #[test]

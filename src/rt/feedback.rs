@@ -194,11 +194,11 @@ impl ApexDetector {
 /// apex (on the template's linearized apex map) plus an integral of the measured speed error,
 /// I ← I + k_I·(v_c − v_m)/b with b = ∂v'/∂δ, limited to ±[`MAX_INTEGRAL`]·δ_ff; the sum is
 /// limited as the controller's own correction, δ ∈ δ_ff·(1 ± 0.6), and δ ≥ 1.1·α; with
-/// [`FeedbackSettings::max_amplitude_step`] r > 0, also |δ − δ_prev| ≤ r·δ_ff (a slew limit).
+/// [`FeedbackSettings::max_amplitude_step`] r > 0, also |δ − δ_prev| ≤ r·δ_ff, δ_prev the δ of
+/// the robot's last stance (a slew limit).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct MeasuredRegulator {
     integral: f64,
-    last: Option<f64>,
 }
 
 impl MeasuredRegulator {
@@ -207,23 +207,19 @@ impl MeasuredRegulator {
         self.integral
     }
 
-    /// Forgets the integral and the last δ (feedback off).
+    /// Forgets the integral (feedback off).
     pub fn reset(&mut self) {
         self.integral = 0.0;
-        self.last = None;
     }
 
-    /// Forgets the last δ (the feedback lapsed: the template's own regulator chose δ since).
-    pub fn forget_last(&mut self) {
-        self.last = None;
-    }
-
-    /// δ for the stride that starts at the measured apex.
+    /// δ for the stride that starts at the measured apex; `previous` is the δ of the robot's
+    /// last stance (what the slew limit counts from).
     pub fn amplitude(
         &mut self,
         ctl: &SpeedController,
         apex: &MeasuredApex,
         settings: &FeedbackSettings,
+        previous: f64,
     ) -> f64 {
         let gain = settings.integral_gain;
         let g = ctl.gait();
@@ -238,14 +234,10 @@ impl MeasuredRegulator {
         let deadbeat = ctl.amplitude(apex.speed, apex.height);
         let mut delta = (deadbeat + self.integral).clamp(d_ff - lim, d_ff + lim);
         let r = settings.max_amplitude_step;
-        if let Some(prev) = self.last
-            && r > 0.0
-        {
-            delta = delta.clamp(prev - r * d_ff, prev + r * d_ff);
+        if r > 0.0 && previous.is_finite() {
+            delta = delta.clamp(previous - r * d_ff, previous + r * d_ff);
         }
-        let delta = delta.max(g.params.alpha() * 1.1);
-        self.last = Some(delta);
-        delta
+        delta.max(g.params.alpha() * 1.1)
     }
 }
 
@@ -352,6 +344,7 @@ mod tests {
         let p = RunningParams::marathon();
         let ctl = SpeedController::new(&p, 5.0).expect("controller");
         let g = *ctl.gait();
+        let d_ff = g.params.amplitude;
         let apex = |speed| MeasuredApex {
             t: 0.0,
             x: 0.0,
@@ -360,7 +353,7 @@ mod tests {
         };
         // At the fixed point the deadbeat δ is the feed-forward one and the integral stays 0.
         let mut r = MeasuredRegulator::default();
-        let d0 = r.amplitude(&ctl, &apex(g.cycle.fixed_point[1]), &gain(0.3));
+        let d0 = r.amplitude(&ctl, &apex(g.cycle.fixed_point[1]), &gain(0.3), d_ff);
         assert!((d0 - g.params.amplitude).abs() < 1e-9, "{d0}");
         assert!(r.integral().abs() < 1e-9);
         // A robot that stays 1 % slow: the integral grows each stride by k_I·Δv/b, up to its limit.
@@ -368,7 +361,7 @@ mod tests {
         let mut r = MeasuredRegulator::default();
         let mut last = 0.0;
         for k in 1..=5 {
-            r.amplitude(&ctl, &apex(4.95), &gain(0.3));
+            r.amplitude(&ctl, &apex(4.95), &gain(0.3), d_ff);
             let expect = (k as f64 * 0.3 * 0.05 / b).min(MAX_INTEGRAL * g.params.amplitude);
             assert!((r.integral() - expect).abs() < 1e-12, "stride {k}");
             assert!(r.integral() >= last);
@@ -377,7 +370,7 @@ mod tests {
         // Limits: δ stays within δ_ff·(1 ± 0.6) whatever the error.
         let mut r = MeasuredRegulator::default();
         for _ in 0..100 {
-            let d = r.amplitude(&ctl, &apex(1.0), &gain(5.0));
+            let d = r.amplitude(&ctl, &apex(1.0), &gain(5.0), d_ff);
             assert!(d <= g.params.amplitude * 1.6 + 1e-12);
         }
         assert!((r.integral() - MAX_INTEGRAL * g.params.amplitude).abs() < 1e-12);
@@ -386,8 +379,8 @@ mod tests {
     #[test]
     fn the_slew_limit_bounds_each_strides_change_of_delta() {
         // A 5.8 → 4.6 m/s command step seen from the robot's apex: unlimited, the deadbeat δ
-        // jumps to its floor at once; with r = 0.25 it moves at most 0.25·δ_ff per stride and
-        // reaches the unlimited value in a few strides.
+        // jumps at once; with r = 0.25 it moves at most 0.25·δ_ff per stride from the robot's
+        // last δ and reaches the unlimited value in a few strides.
         let p = RunningParams::marathon();
         let mut ctl = SpeedController::new(&p, 5.8).expect("controller");
         let h = ctl.gait().cycle.apex_height;
@@ -401,18 +394,18 @@ mod tests {
             max_amplitude_step: 0.25,
             ..gain(0.0)
         };
+        let d58 = ctl.gait().params.amplitude;
         let mut free = MeasuredRegulator::default();
         let mut slew = MeasuredRegulator::default();
-        let d58 = free.amplitude(&ctl, &at(5.8), &gain(0.0));
-        assert_eq!(slew.amplitude(&ctl, &at(5.8), &limited), d58);
+        assert!((slew.amplitude(&ctl, &at(5.8), &limited, d58) - d58).abs() < 1e-9 * d58);
         ctl.command(4.6).expect("command");
         let d_ff = ctl.gait().params.amplitude;
-        let jump = free.amplitude(&ctl, &at(5.8), &gain(0.0));
+        let jump = free.amplitude(&ctl, &at(5.8), &gain(0.0), d58);
         assert!((d58 - jump) > 0.5 * d_ff, "{d58} → {jump}");
         let mut prev = d58;
         let mut strides = 0;
         loop {
-            let d = slew.amplitude(&ctl, &at(5.8), &limited);
+            let d = slew.amplitude(&ctl, &at(5.8), &limited, prev);
             assert!((d - prev).abs() <= 0.25 * d_ff + 1e-15, "{prev} → {d}");
             strides += 1;
             prev = d;
@@ -421,12 +414,8 @@ mod tests {
             }
         }
         assert!((2..=6).contains(&strides), "{strides}");
-        // Forgetting the last δ (feedback lapsed) lets the next one go anywhere.
-        slew.amplitude(&ctl, &at(5.8), &limited);
-        slew.forget_last();
-        ctl.command(5.8).expect("command");
-        let back = slew.amplitude(&ctl, &at(5.8), &limited);
-        assert!((back - d58).abs() < 1e-9 * d58, "{back} vs {d58}");
+        // r = 0: no limit whatever the previous δ.
+        assert_eq!(free.amplitude(&ctl, &at(5.8), &gain(0.0), 10.0), jump);
     }
 
     #[test]

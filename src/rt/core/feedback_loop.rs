@@ -38,7 +38,6 @@ impl RtCore {
             fb.detector.reset();
         }
         if !live {
-            fb.regulator.forget_last();
             fb.delta = None;
             fb.robot_delta = None;
             fb.resync = None;
@@ -57,12 +56,13 @@ impl RtCore {
     fn on_measured_apex(&mut self, apex: MeasuredApex) {
         RtStats::add(&self.stats.measured_apexes, 1);
         RtStats::set_f64(&self.stats.measured_apex_speed, apex.speed);
+        let previous = self.robot_amplitude();
         let fb = &mut self.feedback;
         if fb.settings.mode == FeedbackMode::None {
             return;
         }
         if let Some(ctl) = &self.controller {
-            let d = fb.regulator.amplitude(ctl, &apex, &fb.settings);
+            let d = fb.regulator.amplitude(ctl, &apex, &fb.settings, previous);
             fb.delta = Some(d);
             fb.robot_delta = Some(d);
         }
