@@ -120,7 +120,7 @@ fn run_with(
     seconds: f64,
     silent: impl Fn(f64) -> bool,
     max_amplitude_step: f64,
-    step: Option<(f64, f64)>,
+    mut step: Option<(f64, f64)>,
 ) -> (Run, RtCore, RtIo) {
     let m = model();
     let start = ResetPoint::limit_cycle(m).expect("limit cycle");
@@ -133,7 +133,6 @@ fn run_with(
         max_amplitude_step,
     };
     io.targets.write(target);
-    let mut step = step;
     let mut robot = Robot::new(&start);
     let mut ticks = Vec::new();
     let mut events = Vec::new();
