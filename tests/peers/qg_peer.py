@@ -408,6 +408,24 @@ def wait_until(pred, timeout: float, step: float = 0.05, what: str = "condition"
     raise AssertionError(f"timed out after {timeout} s waiting for {what}")
 
 
+def resend_until(send, poll, timeout: float = 10.0, every: float = 1.0, what: str = "reply"):
+    """Calls `send()`, then polls `poll()` until it returns a truthy value; sends again every
+    `every` seconds, all bounded by `timeout`. For service requests: a peer's own endpoint
+    matches do not say the node's reply writer has matched its reader yet, and a volatile
+    reply written before that is lost (the service race of any DDS client, rcl's too)."""
+    end = time.monotonic() + timeout
+    while True:
+        send()
+        resend_at = min(end, time.monotonic() + every)
+        while time.monotonic() < resend_at:
+            v = poll()
+            if v:
+                return v
+            time.sleep(0.05)
+        if time.monotonic() >= end:
+            raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+
+
 def collect(reader: DataReader, seconds: float) -> list:
     """Takes everything the reader receives for `seconds` seconds."""
     out = []

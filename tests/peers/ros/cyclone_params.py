@@ -11,7 +11,6 @@ Run by tests/node_rclpy.rs with the Cyclone venv (.venv) and PYTHONPATH=tests/pe
 """
 
 from dataclasses import dataclass
-import time
 
 import pytest
 
@@ -76,27 +75,17 @@ class CycloneService:
     def ready(self):
         return self.w.get_matched_subscriptions() and self.r.get_matched_publications()
 
-    def call(self, make, timeout: float = 10.0, resend_every: float = 1.0):
-        """Sends make(guid, seq); returns the reply that echoes that header.
-
-        The request is sent again under a new seq every `resend_every` seconds (bounded by
-        `timeout`): `ready()` sees only this side's matches, and a volatile reply written before
-        the node's reply writer has matched our reader is lost (the service race of any DDS
-        client, which rcl clients also meet). Replies to earlier seqs are ignored."""
-        end = time.monotonic() + timeout
-        q.take_all(self.r)
-        while time.monotonic() < end:
+    def call(self, make, timeout: float = 10.0):
+        """Sends make(guid, seq), under a new seq at each resend (`q.resend_until`); returns the
+        reply that echoes the latest header (replies to earlier seqs are ignored)."""
+        def send():
             self.seq += 1
-            seq = self.seq
-            self.w.write(make(GUID, seq))
-            try:
-                got = q.wait_until(lambda: [x for x in q.take_all(self.r) if (x.guid, x.seq) == (GUID, seq)],
-                                   min(resend_every, max(end - time.monotonic(), 0.05)),
-                                   what=f"{self.name} reply")
-                return got[-1]
-            except AssertionError:
-                continue
-        raise AssertionError(f"timed out after {timeout} s waiting for {self.name} reply echoing the Cyclone request header")
+            self.w.write(make(GUID, self.seq))
+
+        q.take_all(self.r)
+        got = q.resend_until(send, lambda: [x for x in q.take_all(self.r) if (x.guid, x.seq) == (GUID, self.seq)],
+                             timeout, what=f"{self.name} reply echoing the Cyclone request header")
+        return got[-1]
 
 
 def test_parameter_services_in_the_cyclone_layout():
@@ -140,15 +129,8 @@ def test_default_layout_is_still_fast_dds():
             q.wait_until(lambda: w.get_matched_subscriptions() and rd.get_matched_publications(), 30,
                          what="get_parameters")
             q.take_all(rd)
-            got = []
-            for _ in range(10):  # resent each second: the reply race of CycloneService.call
-                w.write(q.GetParametersRequest(["amplitude"]))
-                try:
-                    got = q.wait_until(lambda: q.take_all(rd), 1.0, what="get_parameters reply")
-                    break
-                except AssertionError:
-                    continue
-            assert got, "no get_parameters reply in 10 s"
+            got = q.resend_until(lambda: w.write(q.GetParametersRequest(["amplitude"])),
+                                 lambda: q.take_all(rd), 10, what="get_parameters reply")
             assert got[-1].values[0].double_value == q.DELTA
             assert node.alive(), node.log()
         del w, rd
