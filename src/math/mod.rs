@@ -8,6 +8,8 @@ pub type Matrix<const N: usize> = nalgebra::SMatrix<f64, N, N>;
 ///
 /// The papers' vertical *y* is the ROS *z* axis (REP-103); the ROS layer does the renaming.
 pub type Vec2 = nalgebra::Vector2<f64>;
+/// A point or vector in space, REP-103 axes: x forward, y left, z up.
+pub type Vec3 = nalgebra::Vector3<f64>;
 
 pub mod roots;
 

@@ -49,21 +49,23 @@ pub struct Event {
     pub touchdown_angle: f64,
 }
 
-/// Receives events (a fixed buffer in the real-time loop, a `Vec` offline).
-pub trait EventSink {
+/// Receives events (a fixed buffer in the real-time loop, a `Vec` offline): the planar
+/// simulator's [`Event`]s by default, the spatial one's
+/// [`SpatialEvent`](super::SpatialEvent)s too.
+pub trait EventSink<E = Event> {
     /// Takes one event.
-    fn push(&mut self, event: Event);
+    fn push(&mut self, event: E);
 }
 
-impl EventSink for Vec<Event> {
-    fn push(&mut self, event: Event) {
+impl<E> EventSink<E> for Vec<E> {
+    fn push(&mut self, event: E) {
         Vec::push(self, event);
     }
 }
 
 /// Discards events.
-impl EventSink for () {
-    fn push(&mut self, _event: Event) {}
+impl<E> EventSink<E> for () {
+    fn push(&mut self, _event: E) {}
 }
 
 /// A fixed-capacity event buffer that counts what it cannot hold (no allocation).
@@ -119,24 +121,34 @@ impl<const C: usize> EventSink for EventBuffer<C> {
 }
 
 /// Events located but not yet handed out (monitor crossings found inside a step).
-#[derive(Clone, Debug, Default)]
-pub(super) struct EventQueue {
-    events: [Option<Event>; QUEUE_CAPACITY],
+#[derive(Clone, Debug)]
+pub(super) struct EventQueue<E = Event> {
+    events: [Option<E>; QUEUE_CAPACITY],
     head: usize,
     len: usize,
+}
+
+impl<E: Copy> Default for EventQueue<E> {
+    fn default() -> Self {
+        Self {
+            events: [None; QUEUE_CAPACITY],
+            head: 0,
+            len: 0,
+        }
+    }
 }
 
 /// Capacity of the internal event queue (a stance step yields at most a few events).
 const QUEUE_CAPACITY: usize = 16;
 
-impl EventQueue {
-    pub(super) fn push(&mut self, e: Event) {
+impl<E: Copy> EventQueue<E> {
+    pub(super) fn push(&mut self, e: E) {
         if self.len < QUEUE_CAPACITY {
             self.events[(self.head + self.len) % QUEUE_CAPACITY] = Some(e);
             self.len += 1;
         }
     }
-    pub(super) fn pop(&mut self) -> Option<Event> {
+    pub(super) fn pop(&mut self) -> Option<E> {
         if self.len == 0 {
             return None;
         }

@@ -4,6 +4,8 @@
 //! - [`RunningSim`], the running model's simulator (`running.rs`), with its event vocabulary
 //!   (`events.rs`), its records and samples (`records.rs`), its errors (`error.rs`) and the
 //!   stance integration with its run-time FMA dispatch (`stance_dispatch.rs`).
+//! - [`SpatialSim`], the same model in three dimensions, steered by its leg placement
+//!   (`spatial.rs`), with its events, records and samples (`spatial_records.rs`).
 //! - [`hop::HopSim`], the hop-in-place model's simulator.
 //!
 //! # Examples
@@ -67,9 +69,15 @@ mod events;
 pub mod hop;
 mod records;
 mod running;
+mod spatial;
+mod spatial_records;
 mod stance_dispatch;
 
 pub use self::error::SimError;
 pub use self::events::{Event, EventBuffer, EventKind, EventSink, Phase};
 pub use self::records::{ApexState, Sample, StanceRecord};
 pub use self::running::{RunningSim, StanceMonitors};
+pub use self::spatial::SpatialSim;
+pub use self::spatial_records::{
+    SpatialApex, SpatialEvent, SpatialSample, SpatialStanceRecord, wrap_angle,
+};

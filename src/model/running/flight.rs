@@ -1,14 +1,18 @@
 //! Flight: ballistic motion in closed form, VBLA leg placement, eq. (13), and the touchdown guard.
 
 use super::RunningParams;
+use super::spatial::vbla_orientation;
 use crate::math::roots::brent;
-use crate::math::{Vec2, Vector};
+use crate::math::{Vec2, Vec3, Vector};
 
 /// The VBLA leg orientation, eq. (13): 𝒪 = (1 − μ)·ṗ − μ·g·ŷ, normalised.
+///
+/// The sagittal-plane case of the one law, [`vbla_orientation`], with no lateral velocity (the
+/// zero lateral term leaves every rounding as it was in the plane).
 #[inline]
 pub fn vbla_direction(params: &RunningParams, vx: f64, vy: f64) -> Vec2 {
-    let mu = params.vbla_mu;
-    let o = Vec2::new((1.0 - mu) * vx, (1.0 - mu) * vy - mu * params.gravity);
+    let o = vbla_orientation(params, &Vec3::new(vx, 0.0, vy));
+    let o = Vec2::new(o.x, o.z);
     o / o.norm()
 }
 

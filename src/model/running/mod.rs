@@ -8,9 +8,13 @@
 //!
 //! State x = (x, ẋ, y, ẏ) in the world, y up (the ROS z axis). The paper's X measures x and y from
 //! the centre of mass at the last touchdown (§V); the simulator in [`crate::sim`] keeps both forms.
+//!
+//! [`spatial`] is the same model in three dimensions (REP-103 axes), with a steering input to the
+//! leg placement; the plane here is its special case with no lateral motion.
 
 mod flight;
 mod params;
+pub mod spatial;
 mod stance;
 
 pub use flight::{
