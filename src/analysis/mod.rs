@@ -11,6 +11,7 @@ pub mod regulation;
 pub mod saltation;
 pub mod slip;
 pub mod slip_approx;
+pub mod spatial;
 pub mod stability_map;
 
 pub use apex_map::{
