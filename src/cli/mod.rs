@@ -17,6 +17,7 @@ mod simulate;
 pub mod slip;
 mod speed_regulate;
 pub mod stability_map;
+mod steering_map;
 
 pub use design::DesignArgs;
 pub use hopper::HopperArgs;
@@ -24,6 +25,7 @@ pub use limit_cycle::LimitCycleArgs;
 pub use param_args::ParamArgs;
 pub use simulate::SimulateArgs;
 pub use speed_regulate::SpeedRegulateArgs;
+pub use steering_map::SteeringMapArgs;
 
 /// Command-line interface of `quartic_gait`.
 #[derive(Parser, Debug)]
@@ -59,6 +61,8 @@ pub enum Command {
     StabilityMap(stability_map::StabilityMapArgs),
     /// Perturbation experiments: ground steps, pushes, parameter steps; strides to recover.
     Perturb(perturb::PerturbArgs),
+    /// The 3-D template's steering map: steady turns vs steering offset and speed, and the limit.
+    SteeringMap(SteeringMapArgs),
 }
 
 /// Runs the subcommand of `cli`, writing its output to `out`.
@@ -73,5 +77,6 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Box<dyn std::error::Erro
         Command::Plot(a) => plot::run(a, out),
         Command::StabilityMap(a) => stability_map::run(a, out),
         Command::Perturb(a) => perturb::run(a, out),
+        Command::SteeringMap(a) => steering_map::run(a, out),
     }
 }

@@ -6,7 +6,8 @@
 //!
 //! The files: here the output (formats, checks, the font, [`save`]); `layout` (palette, title
 //! size, chart layout); `panels` (figures of panels of series); `figures` (the papers'
-//! figures); `perturb` (the perturbation figures); `heatmap` (the stability maps).
+//! figures); `perturb` (the perturbation figures); `steering` (the 3-D template's steering
+//! map); `heatmap` (the stability maps).
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -17,6 +18,7 @@ pub mod heatmap;
 mod layout;
 mod panels;
 pub mod perturb;
+pub mod steering;
 
 pub use figures::Kind;
 pub use layout::{PALETTE, color, title_size};
