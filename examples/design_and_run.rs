@@ -90,7 +90,7 @@ pub fn run() -> Result<Report, Box<dyn std::error::Error>> {
             peak_tick_force = peak_tick_force.max(tick.sample.force.norm());
         }
         while let Ok(e) = io.events.pop() {
-            events.push((e.event.kind, e.event.t, e.event.x[1]));
+            events.push((e.event.kind, e.event.t, e.event.x[3]));
         }
     }
 

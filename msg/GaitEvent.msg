@@ -34,3 +34,8 @@ float64 touchdown_angle
 # position [m] and velocity [m/s].
 geometry_msgs/Vector3 position_correction
 geometry_msgs/Vector3 velocity_correction
+
+# Direction of the horizontal centre-of-mass velocity at the event, atan2(vy, vx) [rad].
+float64 heading
+# Steering offset phi of this stride's leg placement [rad] (0: pure VBLA).
+float64 steering_offset

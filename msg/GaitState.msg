@@ -75,3 +75,31 @@ float64 last_apex_speed
 # regulation on, the regulator's delta for the stride that starts at the robot's last measured
 # apex, set at that apex whatever the template's phase; otherwise equal to amplitude.
 float64 robot_amplitude
+
+# Steering in three dimensions (REP-103: x forward, y left, z up; angles about z, positive to
+# the left). The template runs in 3-D; cmd_vel's angular.z sets yaw_rate, its linear.y (with
+# linear.x) the side-slip.
+#
+# Anchoring in 3-D: in flight, place the leg along the VBLA direction o of the robot's own CoM
+# velocity (above), turned about z by -robot_steering_offset (a positive offset puts the foot
+# right of the path, and the stance force turns the body left):
+#   d = Rz(-robot_steering_offset) * o / |o|,   foot = com + rest_length * d
+# Take robot_steering_offset at your own touchdown with robot_amplitude, and hold both through
+# the stance.
+
+# The template's base heading psi [rad]: the yaw of com_odom's child frame, equal to the
+# direction of the template's horizontal velocity minus the commanded side-slip (unwrapped:
+# continuous through turns).
+float64 heading
+# Commanded yaw rate [rad/s] (cmd_vel.angular.z, as followed: clipped to the steering limit).
+float64 yaw_rate
+# Commanded side-slip beta = atan2(cmd_vel.linear.y, cmd_vel.linear.x) [rad].
+float64 side_slip
+# Steering offset phi of the template's leg placement in force [rad] (0: pure VBLA).
+float64 steering_offset
+# The steering offset for the robot's coming stance [rad]: with feedback (speed, resync), the
+# heading law's offset set at the robot's last measured apex; otherwise steering_offset.
+float64 robot_steering_offset
+# The template's leg placement direction now [unit vector, from the centre of mass towards the
+# foot]: in flight the (steered) VBLA direction of the template's velocity, in stance the leg.
+geometry_msgs/Vector3 leg_direction

@@ -93,7 +93,9 @@ impl Robot {
         MeasuredState {
             t: self.sim.t(),
             x: x[0],
+            y: 0.0,
             xdot: x[1],
+            ydot: 0.0,
             z: x[2],
             zdot: x[3],
         }
@@ -205,7 +207,7 @@ fn without_feedback_the_lossy_robot_settles_below_the_command() {
         .events
         .iter()
         .filter(|e| e.event.kind == EventKind::Apex && e.event.t > 10.0)
-        .map(|e| e.event.x[1])
+        .map(|e| e.event.x[3])
         .collect();
     let worst = apexes
         .iter()
@@ -355,7 +357,7 @@ fn resync_restarts_the_template_at_each_measured_apex_in_its_flight() {
             "resync at {} vs apex {t}",
             e.event.t
         );
-        assert!((e.event.x[1] - v).abs() < 1e-3);
+        assert!((e.event.x[3] - v).abs() < 1e-3);
         // Made in the template's flight: the tick before it was a flight tick.
         let before = r
             .ticks
@@ -398,7 +400,7 @@ fn stale_feedback_lets_the_template_run_free_until_states_return() {
         .events
         .iter()
         .filter(|e| e.event.kind == EventKind::Apex && (9.0..12.0).contains(&e.event.t))
-        .map(|e| e.event.x[1])
+        .map(|e| e.event.x[3])
         .collect();
     assert!(!own.is_empty());
     for v in own {

@@ -80,7 +80,7 @@ fn settle(speeds: &[f64], target: f64, rel: f64) -> usize {
 fn check_step(eps: f64, from: f64, to: f64, seconds: f64) -> usize {
     let (mut core, mut io, _) = stepped_from(model(eps), from, to);
     let apexes = run(&mut core, &mut io, seconds);
-    let speeds: Vec<f64> = apexes.iter().map(|(e, _)| e.event.x[1]).collect();
+    let speeds: Vec<f64> = apexes.iter().map(|(e, _)| e.event.x[3]).collect();
     let deltas: Vec<f64> = apexes.iter().map(|(_, d)| *d).collect();
     let sign = (to - from).signum();
     // Overshoot: beyond the target in the direction of the step [fraction of the target].
@@ -171,9 +171,9 @@ fn loop_apexes_are_the_library_closed_loop_strides() {
         let (e, _) = &apexes[i + 1];
         let (_, delta) = &apexes[i];
         assert!(
-            (e.event.x[1] - v).abs() < 1e-7,
+            (e.event.x[3] - v).abs() < 1e-7,
             "stride {i}: speed {} vs {v}",
-            e.event.x[1]
+            e.event.x[3]
         );
         assert!((e.event.x[2] - h).abs() < 1e-7, "stride {i}: height");
         assert!((delta - d).abs() < 1e-9, "stride {i}: δ {delta} vs {d}");

@@ -116,6 +116,12 @@ fn gait_state(g: &mut Gen) -> GaitState {
         commanded_speed: g.f(),
         last_apex_speed: g.f(),
         robot_amplitude: f64::MAX,
+        heading: -g.f(),
+        yaw_rate: g.f(),
+        side_slip: g.f(),
+        steering_offset: -g.f(),
+        robot_steering_offset: g.f(),
+        leg_direction: g.vector(),
     }
 }
 
@@ -133,6 +139,8 @@ fn gait_event(g: &mut Gen) -> GaitEvent {
         touchdown_angle: g.f(),
         position_correction: g.vector(),
         velocity_correction: g.vector(),
+        heading: g.f(),
+        steering_offset: -g.f(),
     }
 }
 
@@ -784,9 +792,12 @@ fn gait_state_cdr_layout_by_hand() {
     assert_eq!(body[18], 1);
     assert_eq!(body[19..24], [0; 5]);
     assert_eq!(body[24..32], 0x0102_0304_0506_0708u64.to_le_bytes());
-    // Then 9 + 3 + 3 + 11 float64 (com, vel, foot, 3 leg, force, 11 impedance/speeds).
-    assert_eq!(body.len(), 32 + 8 * (9 + 3 + 3 + 11));
-    assert_eq!(body[body.len() - 8..], f64::MAX.to_le_bytes());
+    // Then 9 + 3 + 3 + 11 float64 (com, vel, foot, 3 leg, force, 11 impedance/speeds), then
+    // the steering: 5 float64 and the leg direction (3).
+    let planar_end = 32 + 8 * (9 + 3 + 3 + 11);
+    assert_eq!(body.len(), planar_end + 8 * (5 + 3));
+    assert_eq!(body[planar_end - 8..planar_end], f64::MAX.to_le_bytes());
+    assert_eq!(body[planar_end..planar_end + 8], s.heading.to_le_bytes());
 }
 
 #[test]
@@ -888,11 +899,11 @@ fn known_jazzy_type_hashes() {
     // Ours, pinned: a change here is an interface change of the package (update deliberately).
     assert_eq!(
         GaitState::type_hash().unwrap(),
-        "RIHS01_332e1360cdd89a9525187e488afa954f9e67e7c1fb2d09bcf55777df484afcc8"
+        "RIHS01_2339696f567434a81cc1ee1e8e524f8bdb0a19dba1d2c4879b1e1813d9e7fabf"
     );
     assert_eq!(
         GaitEvent::type_hash().unwrap(),
-        "RIHS01_5375c202c423715cb0114018a746c428387a0411f1cda6b7315b00281f363bd6"
+        "RIHS01_a64737c13a74cd26355b09b72efb2bfb78e559e9d1ae43d20efd64cbadf74543"
     );
     assert_eq!(
         Header::type_hash().unwrap(),

@@ -9,9 +9,10 @@ use std::sync::{Arc, Mutex};
 use super::lock;
 use super::log::Rejections;
 use super::parameters::NodeConfig;
+use crate::analysis::spatial::HeadingController;
 use crate::model::running::RunningParams;
 use crate::rt::handoff::SlotWriter;
-use crate::rt::{ResetPoint, Target, check_amplitude, check_speed};
+use crate::rt::{Rejection, ResetPoint, Target, check_amplitude, check_speed};
 
 /// Work for the worker thread (the latest submitted wins).
 #[derive(Clone, Copy, Debug)]
@@ -24,6 +25,8 @@ pub(crate) struct Job {
     pub speed: Option<f64>,
     /// Whether a `cmd_vel` asked for it (a failure is then a rejected command).
     pub from_cmd_vel: bool,
+    /// Whether to build a heading controller for the gait too (not with `planar`).
+    pub steer: bool,
 }
 
 /// The non-RT command state: what the loop should run, and the writers of its slots.
@@ -33,6 +36,9 @@ pub(crate) struct Control {
     /// The speed regulation asked for (the latest accepted `cmd_vel`; `None` after a δ command);
     /// the loop runs it once the worker has built its controller.
     pub speed_request: Option<f64>,
+    /// The yaw rate the latest accepted `cmd_vel` asked for (rad/s; the loop follows it
+    /// clipped to the heading controller's limit).
+    pub yaw_rate_request: f64,
     pub generation: u64,
     pub targets: SlotWriter<Target>,
     pub resets: SlotWriter<ResetPoint>,
@@ -57,13 +63,43 @@ impl Control {
         self.targets.write(self.target);
     }
 
-    fn submit(&mut self, params: RunningParams, speed: Option<f64>, from_cmd_vel: bool) {
+    /// A new target for the gait; the steering (the turn and its controller) stays.
+    pub fn set_target(&mut self, target: Target) {
+        let steering = self.target.steering;
+        self.target = target;
+        self.target.steering = steering;
+    }
+
+    /// A new heading controller (built by the worker): the requested yaw rate is clipped to its
+    /// limit again. Returns the yaw rate the loop then follows and whether it was clipped.
+    pub fn set_heading_controller(&mut self, controller: HeadingController) -> (f64, bool) {
+        self.target.steering.controller = Some(controller);
+        let r = self.clip_yaw_rate();
+        self.send_target();
+        r
+    }
+
+    /// The requested yaw rate within the controller's limit, into the target.
+    fn clip_yaw_rate(&mut self) -> (f64, bool) {
+        let w = self.yaw_rate_request;
+        let max = self
+            .target
+            .steering
+            .controller
+            .map_or(f64::INFINITY, |c| c.max_yaw_rate().abs());
+        let followed = w.clamp(-max, max);
+        self.target.steering.yaw_rate = followed;
+        (followed, followed != w)
+    }
+
+    pub fn submit(&mut self, params: RunningParams, speed: Option<f64>, from_cmd_vel: bool) {
         self.generation += 1;
         let _ = self.jobs.send(Job {
             generation: self.generation,
             params,
             speed,
             from_cmd_vel,
+            steer: !self.config.planar,
         });
     }
 
@@ -79,7 +115,7 @@ impl Control {
             match self.speed_request {
                 Some(v) => self.submit(new.model, Some(v), false),
                 None => {
-                    self.target = Target::fixed(new.model, self.target.commanded_speed);
+                    self.set_target(Target::fixed(new.model, self.target.commanded_speed));
                     self.config.feedback = new.feedback;
                     self.send_target();
                     self.submit(new.model, None, false);
@@ -96,10 +132,24 @@ impl Control {
     /// δ equals the configured one, and a controller still being built is discarded).
     fn command_amplitude(&mut self, params: RunningParams) {
         self.speed_request = None;
-        self.target = Target::fixed(params, self.target.commanded_speed);
+        self.set_target(Target::fixed(params, self.target.commanded_speed));
         self.send_target();
         self.submit(params, None, false);
         self.config.model = params;
+    }
+
+    /// An accepted `cmd_vel` turn: the side-slip at once, the yaw rate within the limit of the
+    /// heading controller in force. Returns the followed yaw rate and whether it was clipped.
+    fn request_turn(&mut self, yaw_rate: f64, side_slip: f64) -> (f64, bool) {
+        self.yaw_rate_request = yaw_rate;
+        let before = self.target.steering;
+        self.target.steering.side_slip = side_slip;
+        let r = self.clip_yaw_rate();
+        let after = self.target.steering;
+        if (after.yaw_rate, after.side_slip) != (before.yaw_rate, before.side_slip) {
+            self.send_target();
+        }
+        r
     }
 
     /// An accepted `cmd_vel` speed: asks the worker for a controller.
@@ -120,12 +170,56 @@ pub(crate) struct Commands {
 }
 
 impl Commands {
-    /// A `cmd_vel.linear.x`.
-    pub fn speed(&self, v: f64) {
-        let limits = lock(&self.control).config.limits;
-        match check_speed(v, limits) {
-            Ok(v) => lock(&self.control).request_speed(v),
-            Err(e) => self.rejections.reject("cmd_vel", &e.to_string()),
+    /// A `cmd_vel` (geometry_msgs/Twist) in the template's base frame: the speed
+    /// ‖(`linear.x`, `linear.y`)‖ regulated by δ, the side-slip atan2(`linear.y`, `linear.x`),
+    /// the yaw rate `angular.z` (clipped to the steering limit). `linear.z` and `angular.x/y`
+    /// have no meaning for the template and are ignored.
+    pub fn twist(&self, linear_x: f64, linear_y: f64, angular_z: f64) {
+        let (limits, planar) = {
+            let c = lock(&self.control);
+            (c.config.limits, c.config.planar)
+        };
+        if let Some(bad) = [linear_x, linear_y, angular_z]
+            .into_iter()
+            .find(|v| !v.is_finite())
+        {
+            return self
+                .rejections
+                .reject("cmd_vel", &Rejection::NotFinite(bad).to_string());
+        }
+        if planar && (linear_y != 0.0 || angular_z != 0.0) {
+            return self.rejections.reject(
+                "cmd_vel",
+                &format!(
+                    "planar:=true keeps the template in its plane: linear.y and angular.z must be 0, got {linear_y} m/s and {angular_z} rad/s"
+                ),
+            );
+        }
+        if linear_x < 0.0 {
+            return self.rejections.reject(
+                "cmd_vel",
+                &format!(
+                    "{} (linear.x: the template runs forward of its base)",
+                    Rejection::Negative(linear_x)
+                ),
+            );
+        }
+        let speed = linear_x.hypot(linear_y);
+        let speed = match check_speed(speed, limits) {
+            Ok(v) => v,
+            Err(e) => return self.rejections.reject("cmd_vel", &e.to_string()),
+        };
+        let mut c = lock(&self.control);
+        c.request_speed(speed);
+        let (followed, clipped) = c.request_turn(angular_z, linear_y.atan2(linear_x));
+        drop(c);
+        if clipped {
+            self.rejections.clip(
+                "cmd_vel",
+                &format!(
+                    "angular.z = {angular_z} rad/s is beyond what the template can turn at {speed} m/s (the friction cone μ_f = 0.8); following {followed:.4} rad/s"
+                ),
+            );
         }
     }
 

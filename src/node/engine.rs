@@ -134,8 +134,12 @@ impl Engine {
             c.targets = io.targets;
             c.resets = io.resets;
             c.speed_request = None;
+            c.yaw_rate_request = 0.0;
             c.target = Target::fixed(config.model, start.speed);
             c.send_target();
+            // The heading controller of the start gait, so that the template holds its line
+            // from the start (built by the worker; pure VBLA until then).
+            c.submit(config.model, None, false);
         }
         let origin = self.shared.time.stamp_origin();
         let drain = Drain::new(

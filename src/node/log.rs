@@ -121,13 +121,16 @@ impl WarnLimiter {
 pub(crate) struct Rejections {
     counters: Arc<IoCounters>,
     limiter: WarnLimiter,
+    clips: WarnLimiter,
 }
 
 impl Rejections {
-    pub fn new(counters: Arc<IoCounters>, log: Logger) -> Self {
+    /// `log` warns of rejections, `clip_log` of clipped commands (each rate-limited on its own).
+    pub fn new(counters: Arc<IoCounters>, log: Logger, clip_log: Logger) -> Self {
         Self {
             counters,
             limiter: WarnLimiter::new(log),
+            clips: WarnLimiter::new(clip_log),
         }
     }
 
@@ -136,6 +139,13 @@ impl Rejections {
         self.counters.rejected.fetch_add(1, Ordering::Relaxed);
         self.limiter
             .warn(&format!("rejected {topic} command: {why}"), "rejected");
+    }
+
+    /// Counts a `topic` command taken but clipped, and warns (rate-limited) with what was done.
+    pub fn clip(&self, topic: &str, what: &str) {
+        self.counters.clipped.fetch_add(1, Ordering::Relaxed);
+        self.clips
+            .warn(&format!("clipped {topic} command: {what}"), "clipped");
     }
 }
 

@@ -6,16 +6,17 @@ use crate::model::running::{PARAMETER_NAMES, RunningParams};
 use crate::rt::{FeedbackMode, FeedbackSettings, ResetPoint, SpeedLimits};
 
 /// Parameters that only take effect at start-up; a run-time change to another value is refused.
-pub const READ_ONLY: [&str; 5] = [
+pub const READ_ONLY: [&str; 6] = [
     "rate_hz",
     "use_sim_time",
     "realtime_priority",
     "lock_memory",
     "lifecycle",
+    "planar",
 ];
 
 /// The node's own parameters (besides the model's [`PARAMETER_NAMES`]).
-pub const NODE_PARAMETERS: [&str; 12] = [
+pub const NODE_PARAMETERS: [&str; 13] = [
     "rate_hz",
     "world_frame",
     "use_sim_time",
@@ -28,6 +29,7 @@ pub const NODE_PARAMETERS: [&str; 12] = [
     "feedback_integral_gain",
     "feedback_max_amplitude_step",
     "lifecycle",
+    "planar",
 ];
 
 /// Every declared parameter name.
@@ -62,6 +64,10 @@ pub struct NodeConfig {
     pub feedback: FeedbackSettings,
     /// A managed (lifecycle) node: nothing runs until `configure` and `activate`.
     pub lifecycle: bool,
+    /// Keep the template in its sagittal plane (x–z of the world): no heading control, and a
+    /// `cmd_vel` with a nonzero `linear.y` or `angular.z` is rejected (a robot on a planarizing
+    /// boom or a treadmill).
+    pub planar: bool,
 }
 
 impl Default for NodeConfig {
@@ -80,6 +86,7 @@ impl Default for NodeConfig {
             publish_tf: false,
             feedback: FeedbackSettings::default(),
             lifecycle: false,
+            planar: false,
         }
     }
 }
@@ -138,6 +145,7 @@ impl NodeConfig {
                 d(self.feedback.max_amplitude_step),
             ),
             ("lifecycle", ParameterValue::Boolean(self.lifecycle)),
+            ("planar", ParameterValue::Boolean(self.planar)),
         ]
     }
 
@@ -201,6 +209,7 @@ impl NodeConfig {
             "feedback_integral_gain" => c.feedback.integral_gain = as_f64(name, value)?,
             "feedback_max_amplitude_step" => c.feedback.max_amplitude_step = as_f64(name, value)?,
             "lifecycle" => c.lifecycle = as_bool(name, value)?,
+            "planar" => c.planar = as_bool(name, value)?,
             _ => return Err(format!("unknown parameter `{name}`")),
         }
         Ok(())

@@ -69,6 +69,7 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
         config: config.clone(),
         target: Target::fixed(config.model, commanded),
         speed_request: None,
+        yaw_rate_request: 0.0,
         generation: 0,
         targets,
         resets,
@@ -144,6 +145,7 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
     let counters = Arc::new(IoCounters::default());
     let rejections = Arc::new(Rejections::new(
         counters.clone(),
+        Logger::new(&node, min_level),
         Logger::new(&node, min_level),
     ));
     let mut engine = Engine::new(
@@ -222,7 +224,7 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
         loop {
             futures::select! {
                 m = vel.select_next_some() => {
-                    if let Ok((m, _)) = m { commands.speed(m.linear.x); }
+                    if let Ok((m, _)) = m { commands.twist(m.linear.x, m.linear.y, m.angular.z); }
                 }
                 m = amp.select_next_some() => {
                     if let Ok((m, _)) = m { commands.amplitude(m.data); }

@@ -13,6 +13,7 @@ use super::control::{Control, Job};
 use super::lock;
 use super::log::{Logger, Rejections};
 use crate::analysis::regulation::SpeedController;
+use crate::analysis::spatial::{FRICTION_COEFFICIENT, HeadingController};
 use crate::rt::{ResetPoint, Target};
 
 /// Starts the worker; it stops within 100 ms of `stop` and hands its queue back.
@@ -39,15 +40,75 @@ pub(crate) fn spawn(
         })
 }
 
-/// One job: computes without the lock, then applies the result if it is still current.
+/// One job: the gait, then its heading controller.
 fn run_job(job: Job, control: &Mutex<Control>, rejections: &Rejections, log: &Logger) {
+    let Some(speed) = run_gait_job(job, control, rejections, log) else {
+        return;
+    };
+    if job.steer {
+        heading_job(job, speed, control, rejections, log);
+    }
+}
+
+/// The heading controller for the gait at `speed` (the steering map's tables: hundreds of
+/// turning gaits, a fraction of a second), applied if no newer job came meanwhile.
+fn heading_job(
+    job: Job,
+    speed: f64,
+    control: &Mutex<Control>,
+    rejections: &Rejections,
+    log: &Logger,
+) {
+    match HeadingController::new(&job.params, speed, FRICTION_COEFFICIENT, 0.0, 0.0) {
+        Ok(hc) => {
+            let mut c = lock(control);
+            if c.generation != job.generation {
+                return;
+            }
+            let (followed, clipped) = c.set_heading_controller(hc);
+            let asked = c.yaw_rate_request;
+            drop(c);
+            log.log(
+                LogLevel::Info,
+                &format!(
+                    "heading control at {speed:.3} m/s: up to {:.3} rad/s (steering offset ≤ {:.4} rad, friction cone μ_f = {FRICTION_COEFFICIENT})",
+                    hc.max_yaw_rate(),
+                    hc.limit().gait.steering,
+                ),
+            );
+            if clipped {
+                rejections.clip(
+                    "cmd_vel",
+                    &format!(
+                        "angular.z = {asked} rad/s is beyond what the template can turn at {speed} m/s; following {followed:.4} rad/s"
+                    ),
+                );
+            }
+        }
+        Err(e) => log.log(
+            LogLevel::Warn,
+            &format!(
+                "no heading control at {speed} m/s ({e}); the template keeps its previous heading control"
+            ),
+        ),
+    }
+}
+
+/// The gait of one job: computes without the lock, then applies the result if it is still
+/// current. Returns the gait's speed if it was applied (the heading controller is built for it).
+fn run_gait_job(
+    job: Job,
+    control: &Mutex<Control>,
+    rejections: &Rejections,
+    log: &Logger,
+) -> Option<f64> {
     let current = |c: &Control| c.generation == job.generation;
     if let Some(v) = job.speed {
         match SpeedController::new(&job.params, v) {
             Ok(ctl) => {
                 let mut c = lock(control);
                 if current(&c) {
-                    c.target = Target::regulated(ctl);
+                    c.set_target(Target::regulated(ctl));
                     c.send_target();
                     c.resets.write(ResetPoint::of_controller(&ctl));
                     drop(c);
@@ -59,8 +120,9 @@ fn run_job(job: Job, control: &Mutex<Control>, rejections: &Rejections, log: &Lo
                             ctl.gait().sensitivity[0]
                         ),
                     );
+                    return Some(v);
                 }
-                return;
+                return None;
             }
             Err(e) if job.from_cmd_vel => {
                 rejections.reject(
@@ -72,15 +134,16 @@ fn run_job(job: Job, control: &Mutex<Control>, rejections: &Rejections, log: &Lo
                     // Back to what the loop runs.
                     c.speed_request = c.target.controller.map(|k| k.commanded());
                 }
-                return;
+                return None;
             }
             Err(e) => {
                 let mut c = lock(control);
                 if !current(&c) {
-                    return;
+                    return None;
                 }
                 c.speed_request = None;
-                c.target = Target::fixed(job.params, c.target.commanded_speed);
+                let fixed = Target::fixed(job.params, c.target.commanded_speed);
+                c.set_target(fixed);
                 c.send_target();
                 drop(c);
                 log.log(
@@ -100,12 +163,16 @@ fn run_job(job: Job, control: &Mutex<Control>, rejections: &Rejections, log: &Lo
                 c.target.commanded_speed = point.speed;
                 c.send_target();
             }
+            current(&c).then_some(point.speed)
         }
-        Err(e) => log.log(
-            LogLevel::Warn,
-            &format!(
-                "no limit cycle for the new parameters ({e}); a fall would reset to the previous one"
-            ),
-        ),
+        Err(e) => {
+            log.log(
+                LogLevel::Warn,
+                &format!(
+                    "no limit cycle for the new parameters ({e}); a fall would reset to the previous one"
+                ),
+            );
+            None
+        }
     }
 }

@@ -2,6 +2,7 @@
 
 use super::feedback::FeedbackSettings;
 use crate::analysis::regulation::SpeedController;
+use crate::analysis::spatial::HeadingController;
 use crate::analysis::{AnalysisError, fixed_point};
 use crate::model::ModelError;
 use crate::model::running::RunningParams;
@@ -84,6 +85,24 @@ pub struct Target {
     pub controller: Option<SpeedController>,
     /// What the loop does with the robot's measured state.
     pub feedback: FeedbackSettings,
+    /// The commanded turn and the heading law that follows it.
+    pub steering: SteeringCommand,
+}
+
+/// The commanded turn (`cmd_vel.angular.z`, and the side-slip of `linear.y`) and the
+/// stride-to-stride heading controller that follows it.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SteeringCommand {
+    /// Commanded yaw rate ψ̇ (rad/s), within the steering map's limit.
+    pub yaw_rate: f64,
+    /// Commanded side-slip β = atan2(`linear.y`, `linear.x`) (rad): the template travels along
+    /// its base heading plus β.
+    pub side_slip: f64,
+    /// The heading controller for the commanded speed, built off the loop
+    /// ([`HeadingController::new`], from the steering map); at each apex the loop asks it for
+    /// the steering offset of the coming stance (a table scan, no allocation). `None`: pure
+    /// VBLA, the heading left neutral (`planar`, or before the worker has built it).
+    pub controller: Option<HeadingController>,
 }
 
 impl Target {
@@ -94,6 +113,7 @@ impl Target {
             commanded_speed,
             controller: None,
             feedback: FeedbackSettings::default(),
+            steering: SteeringCommand::default(),
         }
     }
 
@@ -105,6 +125,7 @@ impl Target {
             commanded_speed: controller.commanded(),
             controller: Some(controller),
             feedback: FeedbackSettings::default(),
+            steering: SteeringCommand::default(),
         }
     }
 }

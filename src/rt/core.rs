@@ -3,13 +3,18 @@
 
 mod faults;
 mod feedback_loop;
+mod steering_loop;
+
+use steering_loop::Steering;
 
 use std::sync::Arc;
 
 use crate::analysis::regulation::SpeedController;
 use crate::integrate::Tolerance;
 use crate::model::running::RunningParams;
-use crate::sim::{Event, EventBuffer, EventKind, EventSink, RunningSim, SimError};
+use crate::math::Vec3;
+use crate::model::running::spatial::LegPlacement;
+use crate::sim::{EventKind, EventSink, SimError, SpatialEvent, SpatialSim};
 
 use super::command::{ResetPoint, Target};
 use super::feedback::{
@@ -24,7 +29,9 @@ use super::stats::RtStats;
 pub const MAX_CATCH_UP: u32 = 1000;
 /// Events one tick can hold (a 1 ms tick has at most a few).
 const EVENTS_PER_TICK: usize = 16;
-/// Most simulator events in one tick before it is a fault (as `RunningSim::advance_to`).
+/// The tick's event buffer.
+type TickEvents = crate::sim::EventBuffer<EVENTS_PER_TICK, SpatialEvent>;
+/// Most simulator events in one tick before it is a fault (as `SpatialSim::advance_to`).
 const MAX_EVENTS_PER_TICK: usize = 64;
 
 /// Sizes of the hand-off queues.
@@ -67,17 +74,17 @@ pub struct RtIo {
 /// The loop state: the simulator, the tick counter and the RT ends of the hand-offs. Built by
 /// [`rt_pair`] (with an example of driving it), advanced by [`RtCore::run_due`].
 pub struct RtCore {
-    sim: RunningSim,
+    sim: SpatialSim,
     rate_hz: f64,
     k: u64,
     scheduled: RunningParams,
     commanded_speed: f64,
     controller: Option<SpeedController>,
+    steering: Steering,
     reset: ResetPoint,
     fallback: ResetPoint,
-    x_offset: f64,
     stride_offset: u64,
-    buf: EventBuffer<EVENTS_PER_TICK>,
+    buf: TickEvents,
     buf_dropped: u64,
     samples: rtrb::Producer<TickRecord>,
     events: rtrb::Producer<EventRecord>,
@@ -151,11 +158,12 @@ pub fn rt_pair(
         }
         .into());
     }
-    let sim = RunningSim::at_apex(
+    let sim = SpatialSim::at_apex(
         start.params,
+        LegPlacement::VBLA,
         0.0,
-        start.speed,
-        start.height,
+        Vec3::new(0.0, 0.0, start.height),
+        Vec3::new(start.speed, 0.0, 0.0),
         Tolerance::DEFAULT,
     )?;
     let (sample_tx, sample_rx) = queue(caps.samples.max(1));
@@ -171,11 +179,11 @@ pub fn rt_pair(
         scheduled: start.params,
         commanded_speed,
         controller: None,
+        steering: Steering::default(),
         reset: start,
         fallback: start,
-        x_offset: 0.0,
         stride_offset: 0,
-        buf: EventBuffer::default(),
+        buf: TickEvents::default(),
         buf_dropped: 0,
         samples: sample_tx,
         events: event_tx,
@@ -252,6 +260,7 @@ impl RtCore {
             let unregulated = self.controller.is_some() && target.controller.is_none();
             self.controller = target.controller;
             self.feedback.settings = target.feedback;
+            self.command_steering(target.steering);
             if target.params != self.scheduled || unregulated {
                 // Applied by the simulator at the next apex, so the leg force stays continuous.
                 match self.sim.schedule_params(target.params) {
@@ -270,14 +279,13 @@ impl RtCore {
         }
         self.advance(t);
         let mut sample = self.sim.sample();
-        sample.x[0] += self.x_offset;
-        sample.foot.x += self.x_offset;
         sample.stride += self.stride_offset;
         let compute_ns = started.elapsed().as_nanos().min(u128::from(u64::MAX)) as u64;
         let record = TickRecord {
             k: self.k,
             sample,
             commanded_speed: self.commanded_speed,
+            steering: self.steering_state(&sample),
             params: *self.sim.params(),
             robot_amplitude: self.robot_amplitude(),
             lateness_ns,
@@ -291,9 +299,10 @@ impl RtCore {
         self.k += 1;
     }
 
-    /// `RunningSim::advance_to` event by event, so that at each apex (the state is there, in
+    /// `SpatialSim::advance_to` event by event, so that at each apex (the state is there, in
     /// flight, the leg force zero) the speed controller, if any, sets δ for the coming stride
-    /// before the simulator goes on: the result is the same whatever the tick grid.
+    /// and the heading controller its steering offset, before the simulator goes on: the result
+    /// is the same whatever the tick grid.
     fn advance_sim(&mut self, t: f64) -> Result<(), SimError> {
         for _ in 0..MAX_EVENTS_PER_TICK {
             if self.sim.t() >= t {
@@ -303,7 +312,10 @@ impl RtCore {
                 self.buf.push(e);
                 match e.kind {
                     EventKind::Fall => return Ok(()),
-                    EventKind::Apex => self.regulate(&e)?,
+                    EventKind::Apex => {
+                        self.regulate(&e)?;
+                        self.steer(&e);
+                    }
                     _ => {}
                 }
             }
@@ -318,7 +330,7 @@ impl RtCore {
     /// At a template apex: δ for the stride starting here from the controller (a few flops),
     /// for the template's own apex state, or with live feedback from the robot's last measured
     /// apex (the template's apex is not the robot's; without a new measured apex δ stays).
-    fn regulate(&mut self, apex: &Event) -> Result<(), SimError> {
+    fn regulate(&mut self, apex: &SpatialEvent) -> Result<(), SimError> {
         let Some(ctl) = &self.controller else {
             return Ok(());
         };
@@ -328,7 +340,7 @@ impl RtCore {
                 None => return Ok(()),
             }
         } else {
-            ctl.amplitude(apex.x[1], apex.x[2] - self.sim.floor())
+            ctl.amplitude(apex.x[3].hypot(apex.x[4]), apex.x[2] - self.sim.floor())
         };
         self.set_stride_amplitude(delta)
     }
@@ -368,11 +380,9 @@ impl RtCore {
         }
     }
 
-    /// An event of the simulator in the loop's coordinates (positions and strides continue
-    /// across restarts).
-    fn shifted(&self, mut e: Event) -> Event {
-        e.x[0] += self.x_offset;
-        e.foot.x += self.x_offset;
+    /// An event of the simulator in the loop's numbering (strides continue across restarts;
+    /// the simulator restarts where the template was, so positions need nothing).
+    fn shifted(&self, mut e: SpatialEvent) -> SpatialEvent {
         e.stride += self.stride_offset;
         e
     }

@@ -97,15 +97,19 @@ impl Default for FeedbackSettings {
     }
 }
 
-/// A measured centre-of-mass state in the sagittal plane, in loop time.
+/// A measured centre-of-mass state in the world (REP-103 axes), in loop time.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MeasuredState {
     /// Loop time of the measurement (s since the loop's origin).
     pub t: f64,
-    /// Forward position x (m).
+    /// Position x (m).
     pub x: f64,
-    /// Forward velocity ẋ (m/s).
+    /// Position y (m).
+    pub y: f64,
+    /// Velocity ẋ (m/s).
     pub xdot: f64,
+    /// Velocity ẏ (m/s).
+    pub ydot: f64,
     /// Height z above the floor (m).
     pub z: f64,
     /// Vertical velocity ż (m/s).
@@ -117,12 +121,24 @@ pub struct MeasuredState {
 pub struct MeasuredApex {
     /// Loop time (s).
     pub t: f64,
-    /// Forward position (m).
+    /// Position x (m).
     pub x: f64,
-    /// Forward speed (m/s).
+    /// Position y (m).
+    pub y: f64,
+    /// Horizontal speed ‖(ẋ, ẏ)‖ (m/s).
     pub speed: f64,
+    /// Heading of the horizontal velocity, atan2(ẏ, ẋ) (rad, in (−π, π]).
+    pub heading: f64,
     /// Height above the floor (m).
     pub height: f64,
+}
+
+impl MeasuredApex {
+    /// The horizontal velocity (ẋ, ẏ) (m/s).
+    pub fn velocity(&self) -> (f64, f64) {
+        let (s, c) = self.heading.sin_cos();
+        (self.speed * c, self.speed * s)
+    }
 }
 
 /// Finds apexes in a stream of measured states: ż > 0 at one sample and ż ≤ 0 at the next,
@@ -171,10 +187,13 @@ impl ApexDetector {
         }
         let lambda = p.zdot / (p.zdot - s.zdot);
         let lerp = |a: f64, b: f64| a + lambda * (b - a);
+        let (vx, vy) = (lerp(p.xdot, s.xdot), lerp(p.ydot, s.ydot));
         let apex = MeasuredApex {
             t: lerp(p.t, s.t),
             x: lerp(p.x, s.x),
-            speed: lerp(p.xdot, s.xdot),
+            y: lerp(p.y, s.y),
+            speed: vx.hypot(vy),
+            heading: vy.atan2(vx),
             height: lerp(p.z, s.z),
         };
         if apex.t - self.last_apex < APEX_REFRACTORY {
@@ -266,7 +285,9 @@ mod tests {
                 MeasuredState {
                     t,
                     x: 5.0 * t,
+                    y: 0.0,
                     xdot: 5.0,
+                    ydot: 0.0,
                     z: 0.92 - 0.5 * 9.81 * tau * tau,
                     zdot: -9.81 * tau,
                 }
@@ -320,7 +341,9 @@ mod tests {
             let m = MeasuredState {
                 t,
                 x: 0.0,
+                y: 0.0,
                 xdot: 5.0,
+                ydot: 0.0,
                 z: 0.9,
                 zdot,
             };
@@ -348,7 +371,9 @@ mod tests {
         let apex = |speed| MeasuredApex {
             t: 0.0,
             x: 0.0,
+            y: 0.0,
             speed,
+            heading: 0.0,
             height: g.cycle.apex_height,
         };
         // At the fixed point the deadbeat δ is the feed-forward one and the integral stays 0.
@@ -387,7 +412,9 @@ mod tests {
         let at = |speed| MeasuredApex {
             t: 0.0,
             x: 0.0,
+            y: 0.0,
             speed,
+            heading: 0.0,
             height: h,
         };
         let limited = FeedbackSettings {
@@ -423,7 +450,9 @@ mod tests {
         let a = MeasuredApex {
             t: 1.0,
             x: 0.0,
+            y: 0.0,
             speed: 5.0,
+            heading: 0.0,
             height: 0.92,
         };
         let t = resync_deadline(&a, 0.92 - 0.5 * 9.81 * 0.05 * 0.05, 9.81);

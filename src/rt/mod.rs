@@ -31,9 +31,12 @@ mod stats;
 mod thread;
 
 pub use self::clock::{Clock, SimClock, SimClockFeed, SteadyClock};
-pub use self::command::{Rejection, ResetPoint, SpeedLimits, Target, check_amplitude, check_speed};
+pub use self::command::{
+    Rejection, ResetPoint, SpeedLimits, SteeringCommand, Target, check_amplitude,
+    check_speed,
+};
 pub use self::core::{Capacities, MAX_CATCH_UP, RtCore, RtIo, rt_pair};
 pub use self::feedback::{FeedbackMode, FeedbackSettings, MeasuredState};
-pub use self::records::{EventRecord, Fault, ResyncCorrection, TickRecord};
+pub use self::records::{EventRecord, Fault, ResyncCorrection, SteeringState, TickRecord};
 pub use self::stats::RtStats;
 pub use self::thread::{RtOptions, RtThread, apply_rt_options};

@@ -1,9 +1,9 @@
 //! What the loop hands over: the state of each tick, each gait event at its located time, and
 //! why the model was reset (a fault) or restarted from the robot (a resync).
 
-use crate::math::Vec2;
+use crate::math::Vec3;
 use crate::model::running::RunningParams;
-use crate::sim::{Event, Sample, SimError};
+use crate::sim::{SimError, SpatialEvent, SpatialSample};
 
 /// Why the loop reset the model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -57,9 +57,11 @@ pub struct TickRecord {
     /// Tick index k.
     pub k: u64,
     /// Model state at t_k (`sample.t` = t_k, seconds since the loop's origin).
-    pub sample: Sample,
-    /// Commanded forward speed (m/s).
+    pub sample: SpatialSample,
+    /// Commanded speed ‖(`linear.x`, `linear.y`)‖ (m/s).
     pub commanded_speed: f64,
+    /// The steering in force: commanded yaw rate, side-slip and the template's base heading.
+    pub steering: SteeringState,
     /// The model parameters of the stride in progress (δ as regulated for it).
     pub params: RunningParams,
     /// δ for the robot's coming stance (m): with live feedback under speed regulation, the δ set
@@ -78,7 +80,7 @@ pub struct TickRecord {
 pub struct EventRecord {
     /// The event (`event.t` in seconds since the loop's origin; positions continue across
     /// resets).
-    pub event: Event,
+    pub event: SpatialEvent,
     /// Set on the `Fall` event that a fault produced; the model was reset after it.
     pub fault: Option<Fault>,
     /// Set when the template restarted from the robot's measured apex (`event` is that apex,
@@ -86,11 +88,28 @@ pub struct EventRecord {
     pub resync: Option<ResyncCorrection>,
 }
 
-/// Measured minus template centre of mass at a resync, in the sagittal plane (x, height).
+/// Measured minus template centre of mass at a resync (world axes; z: height above the floor).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ResyncCorrection {
     /// Position correction (m).
-    pub position: Vec2,
+    pub position: Vec3,
     /// Velocity correction (m/s).
-    pub velocity: Vec2,
+    pub velocity: Vec3,
+}
+
+/// The template's steering at one tick: what the node publishes in `gait_state` and uses for
+/// the orientation of `com_odom` and `/tf`.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct SteeringState {
+    /// Commanded yaw rate ψ̇ (`cmd_vel.angular.z` as followed, rad/s).
+    pub yaw_rate: f64,
+    /// Commanded side-slip β = atan2(`linear.y`, `linear.x`) (rad): the travel direction is
+    /// the base heading plus β.
+    pub side_slip: f64,
+    /// The template's base heading ψ = (direction of its velocity) − β (rad, unwrapped): the
+    /// yaw of its base frame.
+    pub heading: f64,
+    /// Steering offset φ for the robot's coming stance (rad): with live feedback and a heading
+    /// controller, the one chosen at the robot's last measured apex; else the template's own.
+    pub robot_steering: f64,
 }

@@ -37,12 +37,19 @@ pub struct RtStats {
     pub resyncs: AtomicU64,
     /// Size of the last resync's position correction (m), as `f64::to_bits`.
     pub resync_correction: AtomicU64,
+    /// Apexes at which the heading law set the steering offset for the coming stance.
+    pub steered_strides: AtomicU64,
+    /// Of those, the ones whose offset was clipped to the steering map's limit φ_max.
+    pub steering_clipped: AtomicU64,
+    /// Heading of the last measured apex (rad, atan2(ẏ, ẋ)), as `f64::to_bits` (NaN before).
+    pub measured_apex_heading: AtomicU64,
 }
 
 impl RtStats {
     pub(super) fn new() -> Self {
         let s = Self::default();
         Self::set_f64(&s.measured_apex_speed, f64::NAN);
+        Self::set_f64(&s.measured_apex_heading, f64::NAN);
         s
     }
     pub(super) fn add(counter: &AtomicU64, n: u64) {

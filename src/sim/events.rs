@@ -68,15 +68,16 @@ impl<E> EventSink<E> for () {
     fn push(&mut self, _event: E) {}
 }
 
-/// A fixed-capacity event buffer that counts what it cannot hold (no allocation).
+/// A fixed-capacity event buffer that counts what it cannot hold (no allocation); of planar
+/// [`Event`]s by default.
 #[derive(Clone, Debug)]
-pub struct EventBuffer<const C: usize> {
-    events: [Option<Event>; C],
+pub struct EventBuffer<const C: usize, E = Event> {
+    events: [Option<E>; C],
     len: usize,
     dropped: u64,
 }
 
-impl<const C: usize> Default for EventBuffer<C> {
+impl<const C: usize, E: Copy> Default for EventBuffer<C, E> {
     fn default() -> Self {
         Self {
             events: [None; C],
@@ -86,9 +87,9 @@ impl<const C: usize> Default for EventBuffer<C> {
     }
 }
 
-impl<const C: usize> EventBuffer<C> {
+impl<const C: usize, E> EventBuffer<C, E> {
     /// The buffered events, oldest first.
-    pub fn iter(&self) -> impl Iterator<Item = &Event> {
+    pub fn iter(&self) -> impl Iterator<Item = &E> {
         self.events[..self.len].iter().flatten()
     }
     /// Number of buffered events.
@@ -109,8 +110,8 @@ impl<const C: usize> EventBuffer<C> {
     }
 }
 
-impl<const C: usize> EventSink for EventBuffer<C> {
-    fn push(&mut self, event: Event) {
+impl<const C: usize, E> EventSink<E> for EventBuffer<C, E> {
+    fn push(&mut self, event: E) {
         if self.len < C {
             self.events[self.len] = Some(event);
             self.len += 1;

@@ -109,8 +109,11 @@ impl SpatialSim {
             touchdown_due: f64::INFINITY,
             foot: Vec3::zeros(),
             stride: 0,
+            // Before the first stance, the touchdown height is the start's (as the planar sim).
             stance: SpatialStanceRecord {
                 t_liftoff: f64::NAN,
+                touchdown_state: x,
+                liftoff_state: x,
                 ..Default::default()
             },
             heading_at_event: heading(&velocity),
@@ -327,6 +330,7 @@ impl SpatialSim {
             },
             stride: self.stride,
             steering: self.placement.steering(),
+            touchdown_angle: self.stance.touchdown_angle,
         }
     }
 

@@ -22,6 +22,8 @@ pub struct SpatialEvent {
     pub stride: u64,
     /// Steering offset φ of the leg placement in force (rad).
     pub steering: f64,
+    /// Leg angle below the horizontal at this stride's touchdown (rad).
+    pub touchdown_angle: f64,
 }
 
 /// What one stance looked like.

@@ -1,5 +1,6 @@
-//! Samples and events to messages, as the node publishes them and the bag records them: the
-//! model's sagittal plane (x, y) is the world's x–z (REP-103: x forward, z up).
+//! Samples and events to messages, as the node publishes them and the bag records them, in the
+//! world frame (REP-103: x forward, y left, z up). `com_odom` and `/tf` carry the template's
+//! base heading as a yaw, and `com_odom`'s twist is in that child frame (nav_msgs/Odometry).
 
 use crate::ros::msg::builtin_interfaces::Time;
 use crate::ros::msg::geometry_msgs::{
@@ -11,16 +12,41 @@ use crate::ros::msg::quartic_gait::{GaitEvent, GaitState};
 use crate::ros::msg::std_msgs::Header;
 use crate::ros::msg::tf2_msgs::TFMessage;
 use crate::rt::{EventRecord, TickRecord};
+use crate::math::Vec3;
+use crate::model::running::spatial::{heading, position, velocity};
 use crate::sim::{EventKind, Phase};
 
 /// Child frame of `com_odom` and `/tf`.
 pub const COM_FRAME: &str = "com";
 
-fn point(x: f64, z: f64) -> Point {
-    Point { x, y: 0.0, z }
+fn point(p: &Vec3) -> Point {
+    Point {
+        x: p.x,
+        y: p.y,
+        z: p.z,
+    }
 }
-fn vector(x: f64, z: f64) -> Vector3 {
-    Vector3 { x, y: 0.0, z }
+fn vector(v: &Vec3) -> Vector3 {
+    Vector3 {
+        x: v.x,
+        y: v.y,
+        z: v.z,
+    }
+}
+/// The rotation by ψ about z.
+fn yaw(psi: f64) -> Quaternion {
+    let (s, c) = (0.5 * psi).sin_cos();
+    Quaternion {
+        x: 0.0,
+        y: 0.0,
+        z: s,
+        w: c,
+    }
+}
+/// `v` in a frame yawed by ψ (the world vector turned by −ψ).
+fn in_yawed_frame(v: &Vec3, psi: f64) -> Vec3 {
+    let (s, c) = psi.sin_cos();
+    Vec3::new(c * v.x + s * v.y, c * v.y - s * v.x, v.z)
 }
 /// `v` if finite, else 0 (fields that are undefined before the first apex).
 pub fn finite_or_zero(v: f64) -> f64 {
@@ -28,25 +54,38 @@ pub fn finite_or_zero(v: f64) -> f64 {
 }
 
 /// The messages of one tick (`leg_force`, `com_odom`, `gait_state`), all stamped t_k; `None`
-/// if any number is not finite. The sagittal plane (x, y) of the model is the world's x–z.
+/// if any number is not finite.
 pub fn tick_messages(
     r: &TickRecord,
     stamp: Time,
     frame: &str,
 ) -> Option<(WrenchStamped, Odometry, GaitState)> {
     let s = &r.sample;
+    let st = &r.steering;
     let numbers = [
         s.x[0],
         s.x[1],
         s.x[2],
         s.x[3],
+        s.x[4],
+        s.x[5],
         s.foot.x,
         s.foot.y,
+        s.foot.z,
         s.leg_length,
         s.compression,
         s.compression_rate,
         s.force.x,
         s.force.y,
+        s.force.z,
+        s.leg_direction.x,
+        s.leg_direction.y,
+        s.leg_direction.z,
+        s.steering,
+        st.heading,
+        st.yaw_rate,
+        st.side_slip,
+        st.robot_steering,
         s.stiffness,
         s.damping,
         s.rest_length,
@@ -66,31 +105,45 @@ pub fn tick_messages(
         stamp,
         frame_id: frame.to_string(),
     };
+    let (p, v) = (position(&s.x), velocity(&s.x));
     let wrench = WrenchStamped {
         header: header.clone(),
         wrench: Wrench {
-            force: vector(s.force.x, s.force.y),
+            force: vector(&s.force),
             torque: Vector3::default(),
         },
+    };
+    // The rate of the velocity's direction: (v × a)_z / ‖v_h‖², a = f/m − g·ẑ (gravity has no
+    // part in it); zero in flight and for a run in a vertical plane.
+    let vh2 = v.x * v.x + v.y * v.y;
+    let turn_rate = if vh2 > 0.0 {
+        (v.x * s.force.y - v.y * s.force.x) / (r.params.mass * vh2)
+    } else {
+        0.0
     };
     let odom = Odometry {
         header: header.clone(),
         child_frame_id: COM_FRAME.into(),
         pose: PoseWithCovariance {
             pose: Pose {
-                position: point(s.x[0], s.x[2]),
-                orientation: Quaternion::default(),
+                position: point(&p),
+                orientation: yaw(st.heading),
             },
             covariance: [0.0; 36],
         },
         twist: TwistWithCovariance {
             twist: Twist {
-                linear: vector(s.x[1], s.x[3]),
-                angular: Vector3::default(),
+                linear: vector(&in_yawed_frame(&v, st.heading)),
+                angular: Vector3 {
+                    x: 0.0,
+                    y: 0.0,
+                    z: turn_rate,
+                },
             },
             covariance: [0.0; 36],
         },
     };
+    let leg_direction = -s.leg_direction;
     let state = GaitState {
         header,
         phase: match s.phase {
@@ -98,13 +151,13 @@ pub fn tick_messages(
             Phase::Stance => GaitState::PHASE_STANCE,
         },
         stride_index: s.stride,
-        com_position: point(s.x[0], s.x[2]),
-        com_velocity: vector(s.x[1], s.x[3]),
-        foot_position: point(s.foot.x, s.foot.y),
+        com_position: point(&p),
+        com_velocity: vector(&v),
+        foot_position: point(&s.foot),
         leg_length: s.leg_length,
         compression: s.compression,
         compression_rate: s.compression_rate,
-        force: vector(s.force.x, s.force.y),
+        force: vector(&s.force),
         rest_length: s.rest_length,
         stiffness: s.stiffness,
         damping: s.damping,
@@ -116,6 +169,12 @@ pub fn tick_messages(
         commanded_speed: r.commanded_speed,
         last_apex_speed: finite_or_zero(s.last_apex_speed),
         robot_amplitude: r.robot_amplitude,
+        heading: st.heading,
+        yaw_rate: st.yaw_rate,
+        side_slip: st.side_slip,
+        steering_offset: s.steering,
+        robot_steering_offset: st.robot_steering,
+        leg_direction: vector(&leg_direction),
     };
     Some((wrench, odom, state))
 }
@@ -127,8 +186,8 @@ pub fn tf_message(r: &TickRecord, header: &Header) -> TFMessage {
             header: header.clone(),
             child_frame_id: COM_FRAME.into(),
             transform: Transform {
-                translation: vector(r.sample.x[0], r.sample.x[2]),
-                rotation: Quaternion::default(),
+                translation: vector(&position(&r.sample.x)),
+                rotation: yaw(r.steering.heading),
             },
         }],
     }
@@ -147,6 +206,7 @@ pub fn event_message(e: &EventRecord, stamp: Time, frame: &str) -> Option<GaitEv
         _ => return None,
     };
     let f = finite_or_zero;
+    let fv = |v: Vec3| Vec3::new(f(v.x), f(v.y), f(v.z));
     Some(GaitEvent {
         header: Header {
             stamp,
@@ -154,15 +214,17 @@ pub fn event_message(e: &EventRecord, stamp: Time, frame: &str) -> Option<GaitEv
         },
         kind,
         stride_index: ev.stride,
-        com_position: point(f(ev.x[0]), f(ev.x[2])),
-        com_velocity: vector(f(ev.x[1]), f(ev.x[3])),
-        foot_position: point(f(ev.foot.x), f(ev.foot.y)),
+        com_position: point(&fv(position(&ev.x))),
+        com_velocity: vector(&fv(velocity(&ev.x))),
+        foot_position: point(&fv(ev.foot)),
         touchdown_angle: f(ev.touchdown_angle),
-        position_correction: e.resync.map_or_else(Vector3::default, |c| {
-            vector(f(c.position.x), f(c.position.y))
-        }),
-        velocity_correction: e.resync.map_or_else(Vector3::default, |c| {
-            vector(f(c.velocity.x), f(c.velocity.y))
-        }),
+        position_correction: e
+            .resync
+            .map_or_else(Vector3::default, |c| vector(&fv(c.position))),
+        velocity_correction: e
+            .resync
+            .map_or_else(Vector3::default, |c| vector(&fv(c.velocity))),
+        heading: f(heading(&velocity(&ev.x))),
+        steering_offset: f(ev.steering),
     })
 }

@@ -65,6 +65,16 @@ pub struct LoopDiagnostics {
     pub resync_correction: f64,
     /// With simulated time: simulated seconds per wall-clock second over the window.
     pub realtime_factor: Option<f64>,
+    /// `cmd_vel` commands clipped to the steering limit so far.
+    pub clipped_commands: u64,
+    /// Commanded yaw rate as followed (rad/s).
+    pub yaw_rate: f64,
+    /// The template's base heading (rad).
+    pub heading: f64,
+    /// Strides whose steering offset the heading controller set, so far.
+    pub steered_strides: u64,
+    /// Of those, the ones clipped to the steering map's limit.
+    pub steering_clipped: u64,
 }
 
 /// The `/diagnostics` message: one status `"<hardware_id>: loop"`, WARN if the achieved rate
@@ -109,6 +119,11 @@ pub fn diagnostics_message(stamp: Time, hardware_id: &str, d: &LoopDiagnostics) 
         ),
         kv("regulated_strides", d.regulated_strides.to_string()),
         kv("publish_errors", d.publish_errors.to_string()),
+        kv("clipped_commands", d.clipped_commands.to_string()),
+        kv("commanded_yaw_rate", format!("{:.4}", d.yaw_rate)),
+        kv("heading", format!("{:.4}", d.heading)),
+        kv("steered_strides", d.steered_strides.to_string()),
+        kv("steering_clipped", d.steering_clipped.to_string()),
     ];
     if let Some(f) = d.realtime_factor {
         values.push(kv("realtime_factor", format!("{f:.3}")));

@@ -244,6 +244,10 @@ impl Drain {
             .last_sample
             .map(|r| (r.commanded_speed, finite_or_zero(r.sample.last_apex_speed)))
             .unwrap_or((0.0, 0.0));
+        let (yaw_rate, heading) = self
+            .last_sample
+            .map(|r| (r.steering.yaw_rate, r.steering.heading))
+            .unwrap_or((0.0, 0.0));
         let mut d = LoopDiagnostics {
             rate_hz_target: self.rate_hz,
             commanded_speed,
@@ -256,6 +260,11 @@ impl Drain {
             regulated_strides: RtStats::get(&self.stats.regulated_strides),
             rejected_commands: self.counters.rejected.load(Ordering::Relaxed),
             publish_errors: self.counters.publish_errors.load(Ordering::Relaxed),
+            clipped_commands: self.counters.clipped.load(Ordering::Relaxed),
+            yaw_rate,
+            heading,
+            steered_strides: RtStats::get(&self.stats.steered_strides),
+            steering_clipped: RtStats::get(&self.stats.steering_clipped),
             ..LoopDiagnostics::default()
         };
         if let Some(mode) = settings.feedback {

@@ -4,10 +4,11 @@
 //! it ([`MeasuredRejection`]).
 //!
 //! Conventions: `header.frame_id` is the node's `world_frame`; `pose.pose.position` is the
-//! centre of mass with z its height above the floor under the robot; `twist.twist.linear` is
-//! its velocity in the same axes (a `com` child frame with the world's orientation, as the
-//! node's own `com_odom`); `header.stamp` is the time of the measurement on the node's clock
-//! (with `use_sim_time`, the simulator's `/clock`).
+//! centre of mass with z its height above the floor under the robot; `pose.pose.orientation`
+//! is the child frame's (the robot's base) and `twist.twist.linear` the velocity in that child
+//! frame, as nav_msgs/Odometry defines it and the node's own `com_odom` publishes it (with the
+//! identity orientation the twist is in world axes); `header.stamp` is the time of the
+//! measurement on the node's clock (with `use_sim_time`, the simulator's `/clock`).
 
 use super::StampOrigin;
 use crate::ros::msg::nav_msgs::Odometry;
@@ -18,8 +19,10 @@ use crate::rt::feedback::STALE_AFTER;
 pub const MAX_SPEED: f64 = 20.0;
 /// Largest accepted height above the floor, in leg lengths.
 pub const MAX_HEIGHT_LEGS: f64 = 3.0;
-/// Largest accepted |x| (m).
+/// Largest accepted |x|, |y| (m).
 pub const MAX_POSITION: f64 = 1.0e6;
+/// Largest accepted deviation of the orientation quaternion's norm from 1.
+pub const ORIENTATION_TOLERANCE: f64 = 1e-3;
 
 /// Why a measured odometry message was refused.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -106,8 +109,10 @@ pub fn measured_state(
         });
     }
     let p = &m.pose.pose.position;
-    let v = &m.twist.twist.linear;
-    if ![p.x, p.z, v.x, v.z].iter().all(|x| x.is_finite()) {
+    let q = &m.pose.pose.orientation;
+    let vc = &m.twist.twist.linear;
+    let numbers = [p.x, p.y, p.z, vc.x, vc.y, vc.z, q.x, q.y, q.z, q.w];
+    if !numbers.iter().all(|x| x.is_finite()) {
         return Err(MeasuredRejection::NonFinite);
     }
     let range = |what, value: f64, lo: f64, hi: f64| {
@@ -121,9 +126,18 @@ pub fn measured_state(
             })
         }
     };
+    // A unit quaternion, to the precision a float32 producer keeps.
+    let norm = (q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w).sqrt();
+    range("|orientation|", norm, 1.0 - ORIENTATION_TOLERANCE, 1.0 + ORIENTATION_TOLERANCE)?;
+    let rotation = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+        q.w, q.x, q.y, q.z,
+    ));
+    let v = rotation * nalgebra::Vector3::new(vc.x, vc.y, vc.z);
     range("x", p.x, -MAX_POSITION, MAX_POSITION)?;
+    range("y", p.y, -MAX_POSITION, MAX_POSITION)?;
     range("z", p.z, 0.0, MAX_HEIGHT_LEGS * leg_length)?;
     range("ẋ", v.x, -MAX_SPEED, MAX_SPEED)?;
+    range("ẏ", v.y, -MAX_SPEED, MAX_SPEED)?;
     range("ż", v.z, -MAX_SPEED, MAX_SPEED)?;
     let origin_ns = origin.origin_ns().ok_or(MeasuredRejection::NoClock)?;
     let stamp_ns = m.header.stamp.as_nanos();
@@ -141,7 +155,9 @@ pub fn measured_state(
     Ok(MeasuredState {
         t,
         x: p.x,
+        y: p.y,
         xdot: v.x,
+        ydot: v.y,
         z: p.z,
         zdot: v.z,
     })
@@ -154,6 +170,7 @@ mod tests {
 
     fn odom(frame: &str, t_ns: i64, x: f64, z: f64, vx: f64, vz: f64) -> Odometry {
         let mut m = Odometry::default();
+        m.pose.pose.orientation.w = 1.0;
         m.header.frame_id = frame.into();
         m.header.stamp = Time::from_nanos(t_ns).unwrap();
         m.pose.pose.position.x = x;
@@ -169,6 +186,26 @@ mod tests {
         let m = odom("odom", 3_500_000_000, 12.0, 0.9, 5.4, -0.3);
         let s = measured_state(&m, "odom", &origin, 3_510_000_000, 1.0, None).unwrap();
         assert_eq!((s.t, s.x, s.z, s.xdot, s.zdot), (2.5, 12.0, 0.9, 5.4, -0.3));
+        assert_eq!((s.y, s.ydot), (0.0, 0.0));
+    }
+
+    #[test]
+    fn the_twist_is_turned_from_the_child_frame_into_the_world() {
+        // A base yawed by +90°: its forward velocity is the world's +y.
+        let origin = StampOrigin::Fixed(0);
+        let mut m = odom("odom", 1_000_000_000, 1.0, 0.9, 5.0, -0.2);
+        let h = std::f64::consts::FRAC_PI_4;
+        m.pose.pose.orientation.z = h.sin();
+        m.pose.pose.orientation.w = h.cos();
+        m.pose.pose.position.y = -3.0;
+        let s = measured_state(&m, "odom", &origin, 1_000_000_000, 1.0, None).unwrap();
+        assert!(s.xdot.abs() < 1e-12 && (s.ydot - 5.0).abs() < 1e-12, "{s:?}");
+        assert!((s.zdot + 0.2).abs() < 1e-12 && s.y == -3.0);
+        // Not a rotation: refused.
+        m.pose.pose.orientation.w = 0.0;
+        m.pose.pose.orientation.z = 0.0;
+        let r = measured_state(&m, "odom", &origin, 1_000_000_000, 1.0, None);
+        assert_eq!(r.err().map(|e| e.key()), Some("out_of_range"));
     }
 
     #[test]

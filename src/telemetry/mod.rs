@@ -48,4 +48,7 @@ pub struct IoCounters {
     pub measured_rejected: [AtomicU64; 5],
     /// Measured states dropped because the loop's queue was full.
     pub measured_drops: AtomicU64,
+    /// `cmd_vel` commands taken but clipped to what the template can follow (a yaw rate beyond
+    /// the steering map's limit at the commanded speed).
+    pub clipped: AtomicU64,
 }

@@ -51,6 +51,18 @@ pub struct GaitState {
     /// δ for the robot's coming stance (m): the speed regulator's δ at the robot's last measured
     /// apex with feedback on, else `amplitude`.
     pub robot_amplitude: f64,
+    /// The template's base heading ψ (rad, unwrapped): velocity direction minus side-slip.
+    pub heading: f64,
+    /// Commanded yaw rate as followed (rad/s).
+    pub yaw_rate: f64,
+    /// Commanded side-slip β (rad).
+    pub side_slip: f64,
+    /// Steering offset φ of the template's leg placement (rad).
+    pub steering_offset: f64,
+    /// Steering offset for the robot's coming stance (rad).
+    pub robot_steering_offset: f64,
+    /// Leg placement direction (unit, from the centre of mass towards the foot).
+    pub leg_direction: Vector3,
 }
 ros_message!(
     GaitState,
@@ -106,6 +118,10 @@ pub struct GaitEvent {
     pub position_correction: Vector3,
     /// RESYNC: measured minus template centre-of-mass velocity (m/s); zero otherwise.
     pub velocity_correction: Vector3,
+    /// Direction of the horizontal velocity at the event (rad).
+    pub heading: f64,
+    /// Steering offset φ of this stride's leg placement (rad).
+    pub steering_offset: f64,
 }
 ros_message!(
     GaitEvent,

@@ -1,11 +1,14 @@
 //! Faults in the loop: a fall or a model error emits a `Fall` event and restarts the model at
-//! the apex of the current limit cycle (or the start one), so the loop keeps running.
+//! the apex of the current limit cycle (or the start one), where the template was and along its
+//! heading, so the loop keeps running.
 
 use super::{RtCore, push_event};
 use crate::integrate::Tolerance;
 use crate::rt::records::{EventRecord, Fault};
 use crate::rt::stats::RtStats;
-use crate::sim::{Event, EventKind, RunningSim};
+use crate::math::Vec3;
+use crate::model::running::spatial::LegPlacement;
+use crate::sim::{EventKind, SpatialEvent, SpatialSim};
 
 impl RtCore {
     /// Advances the model to `t`, resetting it to the limit cycle after a fall or a model
@@ -31,12 +34,13 @@ impl RtCore {
                 Some(e) => e,
                 None => {
                     let s = self.sim.sample();
-                    Event {
+                    SpatialEvent {
                         kind: EventKind::Fall,
                         t: s.t,
                         x: s.x,
                         foot: s.foot,
                         stride: s.stride,
+                        steering: s.steering,
                         touchdown_angle: 0.0,
                     }
                 }
@@ -49,16 +53,26 @@ impl RtCore {
                 self.fallback
             };
             let t0 = if at.t.is_finite() { at.t.min(t) } else { t };
-            match RunningSim::at_apex(
+            let finite = |v: f64| if v.is_finite() { v } else { 0.0 };
+            let heading = self.sim.heading();
+            let (s, c) = if heading.is_finite() {
+                heading.sin_cos()
+            } else {
+                (0.0, 1.0)
+            };
+            let position = Vec3::new(finite(at.x[0]), finite(at.x[1]), point.height);
+            let velocity = Vec3::new(point.speed * c, point.speed * s, 0.0);
+            match SpatialSim::at_apex(
                 point.params,
+                LegPlacement::VBLA,
                 t0,
-                point.speed,
-                point.height,
+                position,
+                velocity,
                 Tolerance::DEFAULT,
             ) {
                 Ok(sim) => {
-                    self.x_offset += if at.x[0].is_finite() { at.x[0] } else { 0.0 };
                     self.stride_offset += self.sim.stride() + 1;
+                    self.restart_steering();
                     self.sim = sim;
                     self.scheduled = point.params;
                 }
@@ -67,7 +81,7 @@ impl RtCore {
         }
     }
 
-    fn emit_fall(&mut self, mut at: Event, fault: Fault) {
+    fn emit_fall(&mut self, mut at: SpatialEvent, fault: Fault) {
         at.kind = EventKind::Fall;
         let record = EventRecord {
             event: self.shifted(at),

@@ -3,11 +3,12 @@
 
 use super::RtCore;
 use crate::integrate::Tolerance;
-use crate::math::Vec2;
+use crate::math::Vec3;
+use crate::model::running::spatial::LegPlacement;
 use crate::rt::feedback::{Detection, FeedbackMode, MeasuredApex, STALE_AFTER, resync_deadline};
 use crate::rt::records::{EventRecord, ResyncCorrection};
 use crate::rt::stats::RtStats;
-use crate::sim::{Event, EventKind, Phase, RunningSim};
+use crate::sim::{EventKind, Phase, SpatialEvent, SpatialSim};
 
 impl RtCore {
     /// Takes the measured states up to loop time `t` (later ones wait for their tick), acts on
@@ -61,6 +62,8 @@ impl RtCore {
         if fb.settings.mode == FeedbackMode::None {
             return;
         }
+        self.steer_robot(&apex);
+        let fb = &mut self.feedback;
         if let Some(ctl) = &self.controller {
             let d = fb.regulator.amplitude(ctl, &apex, &fb.settings, previous);
             fb.delta = Some(d);
@@ -79,7 +82,7 @@ impl RtCore {
         }
         let fb = &mut self.feedback;
         if fb.settings.mode == FeedbackMode::Resync {
-            let touchdown = self.sim.touchdown_position().y - self.sim.floor();
+            let touchdown = self.sim.stance().touchdown_state[2] - self.sim.floor();
             let deadline = resync_deadline(&apex, touchdown, self.sim.params().gravity);
             fb.resync = Some((apex, deadline));
         }
@@ -122,7 +125,7 @@ impl RtCore {
             if self.sim.phase() != Phase::Flight {
                 let deadline = resync_deadline(
                     &apex,
-                    self.sim.touchdown_position().y - self.sim.floor(),
+                    self.sim.stance().touchdown_state[2] - self.sim.floor(),
                     self.sim.params().gravity,
                 );
                 self.feedback.resync = Some((apex, deadline));
@@ -133,10 +136,15 @@ impl RtCore {
         let s = self.sim.sample();
         let g = self.sim.params().gravity;
         let dt = s.t - apex.t;
-        let measured_p = Vec2::new(apex.x + apex.speed * dt, apex.height - 0.5 * g * dt * dt);
-        let measured_v = Vec2::new(apex.speed, -g * dt);
-        let template_p = Vec2::new(s.x[0] + self.x_offset, s.x[2] - self.sim.floor());
-        let template_v = Vec2::new(s.x[1], s.x[3]);
+        let (vx, vy) = apex.velocity();
+        let measured_p = Vec3::new(
+            apex.x + vx * dt,
+            apex.y + vy * dt,
+            apex.height - 0.5 * g * dt * dt,
+        );
+        let measured_v = Vec3::new(vx, vy, -g * dt);
+        let template_p = Vec3::new(s.x[0], s.x[1], s.x[2] - self.sim.floor());
+        let template_v = Vec3::new(s.x[3], s.x[4], s.x[5]);
         let current = *self.sim.params();
         let regulated = self
             .feedback
@@ -144,9 +152,17 @@ impl RtCore {
             .take()
             .and_then(|d| current.with_amplitude(d).ok());
         let params = regulated.unwrap_or(current);
-        let Ok(mut sim) =
-            RunningSim::at_apex(params, apex.t, apex.speed, apex.height, Tolerance::DEFAULT)
-        else {
+        let placement = LegPlacement::Vbla {
+            steering: self.robot_steering(),
+        };
+        let Ok(mut sim) = SpatialSim::at_apex(
+            params,
+            placement,
+            apex.t,
+            Vec3::new(apex.x, apex.y, apex.height),
+            Vec3::new(vx, vy, 0.0),
+            Tolerance::DEFAULT,
+        ) else {
             RtStats::add(&self.stats.refused_targets, 1);
             return;
         };
@@ -158,7 +174,6 @@ impl RtCore {
             RtStats::add(&self.stats.regulated_strides, 1);
         }
         self.stride_offset += self.sim.stride();
-        self.x_offset = apex.x;
         self.sim = sim;
         let correction = ResyncCorrection {
             position: measured_p - template_p,
@@ -167,12 +182,13 @@ impl RtCore {
         RtStats::add(&self.stats.resyncs, 1);
         RtStats::set_f64(&self.stats.resync_correction, correction.position.norm());
         let start = self.sim.sample();
-        let event = self.shifted(Event {
+        let event = self.shifted(SpatialEvent {
             kind: EventKind::Apex,
             t: apex.t,
             x: start.x,
             foot: start.foot,
             stride: start.stride,
+            steering: start.steering,
             touchdown_angle: 0.0,
         });
         let record = EventRecord {
