@@ -87,5 +87,16 @@ fn the_largest_stable_turn_at_each_speed() {
         }
         // Speed held by δ: every turning gait runs at v.
         assert!(c.gaits.iter().all(|g| g.speed == v && g.residual < 1e-9));
+        println!(
+            "  straight: sagittal multipliers {:?}",
+            c.gaits[0].multipliers
+        );
     }
+    // Beyond the limit the turning gaits exist but are unstable: at 5 m/s, the 0.5 rad/s turn.
+    let beyond = turning_gait(&m, 5.0, 0.45, None).unwrap();
+    println!(
+        "5 m/s, φ = 0.45: ψ̇ = {:.4} rad/s, multipliers {:?}",
+        beyond.yaw_rate, beyond.multipliers
+    );
+    assert!(!beyond.is_stable() && beyond.multipliers[0] < -1.5);
 }
