@@ -198,6 +198,11 @@ fn fixed_leg_placement_lateral_multipliers() {
     let vel = Vec3::new(v, 0.0, 0.0);
     check_against_fd(&m, fixed, pos, vel);
     let st = spatial_apex_stability(&m, &fixed, &pos, &vel, TIGHT).unwrap();
+    // Seipel & Holmes (2005): fixed leg placement is laterally unstable. The lateral-position
+    // multiplier stays 1 (translation invariance), the heading one does not.
+    assert!(st.coupling < 1e-12);
+    assert!(st.lateral[0] > 1.3, "heading multiplier {}", st.lateral[0]);
+    assert!((st.lateral[1] - 1.0).abs() < 1e-9);
     println!(
         "fixed attack {:.3}°: sagittal {:?}, lateral {:?}, jacobian {}",
         angle.to_degrees(),

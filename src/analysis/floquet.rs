@@ -179,7 +179,8 @@ fn vbla_direction_jacobian(p: &RunningParams, v: Vec2) -> (Vec2, Matrix2<f64>) {
     )
 }
 
-fn salt(e: SaltationError) -> AnalysisError {
+/// A saltation failure as an analysis error (an integration failure is the simulator's).
+pub(crate) fn salt(e: SaltationError) -> AnalysisError {
     match e {
         SaltationError::Integrate(i) => AnalysisError::Sim(SimError::Integrate(i)),
         other => AnalysisError::Saltation(other),

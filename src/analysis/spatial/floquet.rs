@@ -27,10 +27,8 @@
 //! for [`LegPlacement::FixedAttack`] its azimuth ([`placement_jacobian`]).
 
 use crate::analysis::AnalysisError;
-use crate::analysis::floquet::{Multiplier, eigenvalues_2x2};
-use crate::analysis::saltation::{
-    SaltationError, flow_to_guard, saltation_matrix, section_projection,
-};
+use crate::analysis::floquet::{Multiplier, eigenvalues_2x2, salt};
+use crate::analysis::saltation::{flow_to_guard, saltation_matrix, section_projection};
 use crate::integrate::{DormandPrince853, Tolerance};
 use crate::math::{Matrix, Vec3, Vector};
 use crate::model::running::RunningParams;
@@ -192,13 +190,6 @@ pub fn placement_jacobian(
             (d, dd_dv, Vec3::new(d.y, -d.x, 0.0))
         }
         LegPlacement::FixedAttack { .. } => (d, Matrix3::zeros(), Vec3::new(-d.y, d.x, 0.0)),
-    }
-}
-
-fn salt(e: SaltationError) -> AnalysisError {
-    match e {
-        SaltationError::Integrate(i) => AnalysisError::Sim(SimError::Integrate(i)),
-        other => AnalysisError::Saltation(other),
     }
 }
 
