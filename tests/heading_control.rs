@@ -192,3 +192,46 @@ fn a_figure_8_ends_near_its_start() {
     );
     assert!(miss < 3.0, "ended {miss} m from the start");
 }
+
+#[test]
+fn bad_input_is_refused_or_made_harmless() {
+    use quartic_gait::analysis::spatial::{SteeringError, steering_curve, turning_gait};
+    let m = RunningParams::marathon();
+    assert!(matches!(
+        turning_gait(&m, f64::NAN, 0.1, None),
+        Err(SteeringError::InvalidSpeed(_))
+    ));
+    assert!(matches!(
+        turning_gait(&m, 5.0, f64::INFINITY, None),
+        Err(SteeringError::InvalidSteering(_))
+    ));
+    assert!(matches!(
+        steering_curve(&m, 5.0, 1, FRICTION_COEFFICIENT),
+        Err(SteeringError::TooFewPoints(1))
+    ));
+    assert!(matches!(
+        steering_curve(&m, 5.0, 3, -0.1),
+        Err(SteeringError::InvalidFriction(_))
+    ));
+    assert!(matches!(
+        HeadingController::new(&m, 5.0, FRICTION_COEFFICIENT, f64::NAN, 0.0),
+        Err(SteeringError::InvalidHeading { .. })
+    ));
+    let ctl = HeadingController::new(&m, 5.0, FRICTION_COEFFICIENT, 0.0, 0.0).unwrap();
+    assert!(ctl.with_gain(0.0).is_err() && ctl.with_gain(1.5).is_err());
+    assert!(ctl.with_limits(0.0, 1.0).is_err() && ctl.with_limits(0.1, f64::NAN).is_err());
+    let mut ctl = ctl;
+    assert!(matches!(
+        ctl.command(f64::NAN, 1.0),
+        Err(SteeringError::InvalidYawRate(_))
+    ));
+    // A non-finite measured heading steers straight, with the straight gait's δ.
+    let cmd = ctl.steering(f64::NAN, 1.0);
+    assert_eq!(cmd.steering, 0.0);
+    assert!(cmd.amplitude.is_finite() && !cmd.clipped);
+    // A command beyond the limit is followed at the limit and counted as clipped.
+    ctl.command(2.0 * ctl.max_yaw_rate(), 1.0).unwrap();
+    let cmd = ctl.steering(0.0, 30.0);
+    assert!(cmd.clipped && cmd.steering.abs() <= ctl.limit().gait.steering);
+    assert_eq!(ctl.clipped_count(), 1);
+}

@@ -117,7 +117,7 @@ impl HeadingController {
         t: f64,
     ) -> Result<Self, SteeringError> {
         if !(heading.is_finite() && t.is_finite()) {
-            return Err(SteeringError::InvalidSteering(heading));
+            return Err(SteeringError::InvalidHeading { heading, t });
         }
         let curve = steering_curve(params, speed, TABLE_POINTS, friction)?;
         let half = &curve.gaits;

@@ -31,6 +31,14 @@ pub enum SteeringError {
     /// The friction coefficient is not a finite positive number.
     #[error("friction coefficient must be a finite positive number, got {0}")]
     InvalidFriction(f64),
+    /// The held heading or its time is not finite.
+    #[error("heading {heading} rad at t = {t} s: both must be finite")]
+    InvalidHeading {
+        /// Heading (rad).
+        heading: f64,
+        /// Time (s).
+        t: f64,
+    },
     /// The commanded yaw rate is not finite.
     #[error("commanded yaw rate must be finite, got {0} rad/s")]
     InvalidYawRate(f64),
