@@ -313,8 +313,9 @@ impl RtCore {
                 match e.kind {
                     EventKind::Fall => return Ok(()),
                     EventKind::Apex => {
-                        self.regulate(&e)?;
+                        // The offset first: the turn it makes changes the δ that keeps the speed.
                         self.steer(&e);
+                        self.regulate(&e)?;
                     }
                     _ => {}
                 }
@@ -340,7 +341,10 @@ impl RtCore {
                 None => return Ok(()),
             }
         } else {
-            ctl.amplitude(apex.x[3].hypot(apex.x[4]), apex.x[2] - self.sim.floor())
+            // About the turning gait, not the straight one the controller was linearized on.
+            let (d_delta, d_height) = self.turn_offsets();
+            let height = apex.x[2] - self.sim.floor() - d_height;
+            ctl.amplitude(apex.x[3].hypot(apex.x[4]), height) + d_delta
         };
         self.set_stride_amplitude(delta)
     }

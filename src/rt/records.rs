@@ -112,4 +112,8 @@ pub struct SteeringState {
     /// Steering offset φ for the robot's coming stance (rad): with live feedback and a heading
     /// controller, the one chosen at the robot's last measured apex; else the template's own.
     pub robot_steering: f64,
+    /// The heading controller's reference: the velocity direction ψ_ref it steers to (rad,
+    /// unwrapped; NaN without a controller). Not published: the loop's own state, for tests and
+    /// logs.
+    pub reference: f64,
 }

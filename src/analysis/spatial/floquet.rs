@@ -168,9 +168,10 @@ impl Guard<N> for ExtendedLiftoff {
 }
 
 /// The leg direction d̂ of `placement` at velocity `v`, its Jacobian ∂d̂/∂ṗ, and ∂d̂/∂φ: for
-/// [`LegPlacement::Vbla`] the steering turns the leg by −φ about ẑ (the foot lands right of the
-/// path for φ > 0 and the body turns left), ∂d̂/∂φ = −ẑ × d̂; for
-/// [`LegPlacement::FixedAttack`] φ is its azimuth, ∂d̂/∂φ = ẑ × d̂.
+/// [`LegPlacement::Vbla`] the steering leans the leg by φ about the direction of travel (the
+/// foot lands right of the path for φ > 0 and the body turns left), d̂ = F(û) of
+/// [`leaned`](crate::model::running::spatial::leaned); for [`LegPlacement::FixedAttack`] φ is
+/// its azimuth, ∂d̂/∂φ = ẑ × d̂.
 pub fn placement_jacobian(
     params: &RunningParams,
     placement: &LegPlacement,
@@ -179,15 +180,28 @@ pub fn placement_jacobian(
     let d = placement.direction(params, v);
     match *placement {
         LegPlacement::Vbla { steering } => {
-            // d̂ = R_z(−φ)·𝒪/‖𝒪‖ with 𝒪 = (1 − μ)·ṗ − μ·g·ẑ: ∂d̂/∂ṗ = R_z(−φ)(1 − μ)(I − ôôᵀ)/‖𝒪‖.
+            // û = 𝒪/‖𝒪‖ with 𝒪 = (1 − μ)·ṗ − μ·g·ẑ: ∂û/∂ṗ = (1 − μ)(I − ûûᵀ)/‖𝒪‖; then
+            // d̂ = F(û) = (u_x − σ·u_y, u_y + σ·u_x, u_z·cos φ) with σ = u_z·sin φ/ρ,
+            // ρ = ‖û_h‖, and ∂d̂/∂ṗ = (∂F/∂û)(∂û/∂ṗ).
             let o = vbla_orientation(params, v);
             let n = o.norm();
             let u = o / n;
+            let du_dv = (Matrix3::identity() - u * u.transpose()) * ((1.0 - params.vbla_mu) / n);
+            let rho = u.x.hypot(u.y);
+            if rho == 0.0 {
+                return (d, du_dv, Vec3::zeros());
+            }
             let (s, c) = steering.sin_cos();
-            let rot = Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0);
-            let dd_dv =
-                rot * (Matrix3::identity() - u * u.transpose()) * ((1.0 - params.vbla_mu) / n);
-            (d, dd_dv, Vec3::new(d.y, -d.x, 0.0))
+            let r3 = rho * rho * rho;
+            let sz = s * u.z;
+            #[rustfmt::skip]
+            let df_du = Matrix3::new(
+                1.0 + sz * u.x * u.y / r3, -sz * u.x * u.x / r3,       -s * u.y / rho,
+                sz * u.y * u.y / r3,       1.0 - sz * u.x * u.y / r3,  s * u.x / rho,
+                0.0,                       0.0,                        c,
+            );
+            let dd_dphi = Vec3::new(-c * u.z * u.y / rho, c * u.z * u.x / rho, -s * u.z);
+            (d, df_du * du_dv, dd_dphi)
         }
         LegPlacement::FixedAttack { .. } => (d, Matrix3::zeros(), Vec3::new(-d.y, d.x, 0.0)),
     }

@@ -11,14 +11,15 @@
 //!
 //! Δψ(φ) − ψ̇_c·T(φ) = g·e_k
 //!
-//! for φ on the tabulated map (T(φ) is the turning gait's period: it shortens by half towards
-//! the limit, so it is solved for, not taken from the straight gait). With the gain g = 1 (the
-//! default) this is deadbeat on the heading: the error of one stride is removed at the next
-//! apex, up to the transient of the sagittal state (its multipliers 0.96 and −0.43 at the
-//! marathon gait), which is why nothing slower is needed on the template. A robot that only
-//! approximately follows the template may want g < 1. φ is clipped to ± the steering map's limit
-//! (the clip is reported, and counted). The controller also returns the feed-forward amplitude
-//! δ(φ) of the turning gait, which keeps the commanded speed in the turn.
+//! for φ on the tabulated map (T(φ) is the turning gait's period: it shortens towards the
+//! limit, so it is solved for, not taken from the straight gait). With g = 1 this would be
+//! deadbeat on the heading; the default g = 0.7 ([`DEFAULT_GAIN`]) leaves 0.3 of the error per
+//! stride, because near the limit of the stable turns the deadbeat's stride-to-stride φ
+//! corrections couple with the sagittal period-2 mode (a multiplier near −1) and diverge. The
+//! reference's rate ramps to a new command at 1 rad/s² and φ changes by at most 0.1 rad per
+//! stride, so that a turn is entered through nearby steady turns; φ is clipped to ± the steering
+//! map's limit; every clip is reported and counted. The controller also returns the feed-forward
+//! amplitude δ(φ) of the turning gait, which keeps the commanded speed in the turn.
 //!
 //! The tables are built once per commanded speed ([`HeadingController::new`], tens of ms); each
 //! apex then costs a scan of the table: no allocation, usable from the node's worker thread.
@@ -34,10 +35,16 @@ const TABLE_POINTS: usize = 17;
 /// take it through its wait-free command slot and drop it without freeing memory.
 const TABLE_LEN: usize = 2 * TABLE_POINTS - 1;
 
+/// Default gain on the heading error: 0.3 of the error is left per stride. The deadbeat g = 1
+/// feeds the heading error of each stride back into φ at once, and near the limit of the stable
+/// turns (a sagittal multiplier near −1) that couples with the period-2 sagittal mode: the 10 m
+/// circle at 5 m/s diverges under g = 1 and runs under 0.7 and 0.5 (tests/heading_control.rs).
+pub const DEFAULT_GAIN: f64 = 0.7;
+
 /// Default largest change of φ per stride (rad).
 pub const DEFAULT_MAX_STEP: f64 = 0.1;
 /// Default ramp of the reference's yaw rate towards a new command (rad/s²).
-pub const DEFAULT_MAX_YAW_ACCELERATION: f64 = 0.25;
+pub const DEFAULT_MAX_YAW_ACCELERATION: f64 = 1.0;
 
 /// What the controller asks of the coming stance.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -59,6 +66,7 @@ struct Row {
     heading_change: f64,
     period: f64,
     amplitude: f64,
+    apex_height: f64,
 }
 
 impl Row {
@@ -68,6 +76,7 @@ impl Row {
             heading_change: sign * g.heading_change,
             period: g.period,
             amplitude: g.amplitude,
+            apex_height: g.apex_height,
         }
     }
 
@@ -78,6 +87,7 @@ impl Row {
             heading_change: l(self.heading_change, other.heading_change),
             period: l(self.period, other.period),
             amplitude: l(self.amplitude, other.amplitude),
+            apex_height: l(self.apex_height, other.apex_height),
         }
     }
 }
@@ -139,7 +149,7 @@ impl HeadingController {
             reference_rate: 0.0,
             t_reference: t,
             max_yaw_acceleration: DEFAULT_MAX_YAW_ACCELERATION,
-            gain: 1.0,
+            gain: DEFAULT_GAIN,
             max_step: DEFAULT_MAX_STEP,
             last: 0.0,
             clipped: 0,
@@ -230,11 +240,35 @@ impl HeadingController {
         Ok(())
     }
 
+    /// Takes over the turn of `other` at time `t` (another speed's controller): its reference
+    /// heading moved by `shift` (rad; a new side-slip), the reference's rate, the commanded yaw
+    /// rate and the last offset, so that a new controller continues the turn without a jump.
+    pub fn continue_from(&mut self, other: &Self, t: f64, shift: f64) {
+        let (reference, rate) = other.reference(t);
+        self.reference = reference + shift;
+        self.reference_rate = rate;
+        self.t_reference = t;
+        self.yaw_rate = other.yaw_rate;
+        self.last = other.last;
+    }
+
     /// Holds (from time `t`) the heading `heading`, keeping the commanded yaw rate.
     pub fn hold(&mut self, heading: f64, t: f64) {
         (_, self.reference_rate) = self.reference(t);
         self.reference = heading;
         self.t_reference = t;
+    }
+
+    /// How the steady turning gait at offset φ (and the controller's speed) differs from the
+    /// straight one: (δ(φ) − δ(0), h(φ) − h(0)), its amplitude and its apex height (m). A speed
+    /// regulator linearized about the straight gait stays right in the turn if it is given the
+    /// apex height less h(φ) − h(0) and its δ is raised by δ(φ) − δ(0).
+    pub fn turn_offsets(&self, phi: f64) -> (f64, f64) {
+        let (turn, straight) = (self.at(phi), self.at(0.0));
+        (
+            turn.amplitude - straight.amplitude,
+            turn.apex_height - straight.apex_height,
+        )
     }
 
     /// The table interpolated at φ (within the table's range).

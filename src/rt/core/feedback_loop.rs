@@ -63,9 +63,18 @@ impl RtCore {
             return;
         }
         self.steer_robot(&apex);
+        // The regulator about the turning gait: its apex height and δ offsets.
+        let (d_delta, d_height) = self.turn_offsets();
+        let straight = MeasuredApex {
+            height: apex.height - d_height,
+            ..apex
+        };
         let fb = &mut self.feedback;
         if let Some(ctl) = &self.controller {
-            let d = fb.regulator.amplitude(ctl, &apex, &fb.settings, previous);
+            let d = fb
+                .regulator
+                .amplitude(ctl, &straight, &fb.settings, previous - d_delta)
+                + d_delta;
             fb.delta = Some(d);
             fb.robot_delta = Some(d);
         }

@@ -30,6 +30,9 @@ pub(super) struct Steering {
     pending: Option<f64>,
     /// The published base heading, kept continuous across restarts of the model.
     published: f64,
+    /// (δ(φ) − δ(0), h(φ) − h(0)) of the last steering: how the turning gait's amplitude and
+    /// apex height differ from the straight gait's, for the speed regulator (m).
+    turn: (f64, f64),
 }
 
 /// The angle equal to `a` modulo 2π nearest to `near`.
@@ -45,12 +48,12 @@ impl RtCore {
         let heading = self.sim.heading();
         let st = &mut self.steering;
         let slip = command.side_slip - st.side_slip;
-        let reference = match &st.controller {
-            Some(c) => c.reference(t).0 + slip,
-            None => heading + slip,
-        };
+        let old = st.controller;
         st.controller = command.controller.map(|mut c| {
-            c.hold(reference, t);
+            match &old {
+                Some(o) => c.continue_from(o, t, slip),
+                None => c.hold(heading + slip, t),
+            }
             // A finite rate within the controller's limit (checked and clipped on the I/O side).
             let _ = c.command(command.yaw_rate, t);
             c
@@ -75,15 +78,32 @@ impl RtCore {
         st.pending = None;
     }
 
-    /// φ for the stride from an apex at time t with velocity direction `heading`; counted.
+    /// φ for the stride from an apex at time t with velocity direction `heading`, and the
+    /// turn's δ feed-forward with it; counted.
     fn steering_for(&mut self, t: f64, heading: f64) -> Option<f64> {
         let c = self.steering.controller.as_mut()?;
         let cmd = c.steering(heading, t);
+        let turn = c.turn_offsets(cmd.steering);
+        self.steering.turn = if turn.0.is_finite() && turn.1.is_finite() {
+            turn
+        } else {
+            (0.0, 0.0)
+        };
         RtStats::add(&self.stats.steered_strides, 1);
         if cmd.clipped {
             RtStats::add(&self.stats.steering_clipped, 1);
         }
         Some(cmd.steering)
+    }
+
+    /// The turn in progress, for the speed regulator: (what it adds to δ, what it adds to the
+    /// apex height) (m; zeros without steering).
+    pub(super) fn turn_offsets(&self) -> (f64, f64) {
+        if self.steering.controller.is_some() {
+            self.steering.turn
+        } else {
+            (0.0, 0.0)
+        }
     }
 
     /// At a template apex: the steering offset of the coming stance, from the template's own
@@ -143,11 +163,15 @@ impl RtCore {
         if base.is_finite() {
             st.published = unwrap_near(st.published, base);
         }
+        let reference = st
+            .controller
+            .map_or(f64::NAN, |c| c.reference(sample.t).0);
         SteeringState {
             yaw_rate: st.yaw_rate,
             side_slip: st.side_slip,
             heading: st.published,
             robot_steering,
+            reference,
         }
     }
 }

@@ -2,7 +2,7 @@
 //!
 //! The same point mass on a massless leg as in the plane (eqs. 13–15), now with x forward, y
 //! left, z up (REP-103): ballistic flight; the leg placed along the VBLA vector 𝒪 of eq. (13),
-//! its azimuth turned by the steering offset φ ([`LegPlacement`]); touchdown when that foot
+//! leaned sideways by the steering offset φ ([`LegPlacement`]); touchdown when that foot
 //! point reaches the floor while descending; stance about the fixed foot with the leg force of
 //! eq. (15) along the leg; liftoff at s = 0, ṡ < 0; apex at ż = 0 in flight.
 //!
@@ -16,7 +16,7 @@ mod placement;
 mod stance;
 
 pub use flight::{Ballistic3, foot_point};
-pub use placement::{LegPlacement, angle_of_attack, heading, vbla_orientation};
+pub use placement::{LegPlacement, angle_of_attack, heading, leaned, vbla_orientation};
 pub use stance::{
     SpatialFallGuard, SpatialLeg, SpatialLiftoffGuard, SpatialMaxCompressionGuard,
     SpatialPeakForceGuard, SpatialStance, position, state, velocity,

@@ -4,12 +4,18 @@
 //! Eq. (13) places the leg along 𝒪 = (1 − μ)·ṗ − μ·g·ẑ. With no steering, 𝒪 lies in the vertical
 //! plane through the velocity, so the stance force does too and every stride stays in that
 //! plane: the heading is a neutral direction of the gait (Peuker, Maufroy & Seyfarth 2012 found
-//! the same for velocity-referenced leg placement). Turning the leg's azimuth out of that plane
-//! puts the foot beside the path, and the stance force turns the velocity: the leg pushes the
-//! body away from the foot, so a foot placed right of the path turns the body left. The steering
-//! offset φ is signed by the turn it makes (φ > 0: the foot right of the path, the heading turns
-//! left), as Wu & Geyer (2013) steer their 3-D spring–mass runner by the foot's lateral
-//! placement.
+//! the same for velocity-referenced leg placement).
+//!
+//! Steering leans the leg out of that plane: 𝒪̂ is turned by the steering offset φ about the
+//! horizontal direction of travel ĥ, so the leg keeps its sagittal VBLA angle (the stance's
+//! timing and the flight stay those of the straight gait) and its foot lands beside the path,
+//! ℓ0·sin α_o·sin φ to the side. The leg pushes the body away from the foot, so a foot right of
+//! the path turns the body left: φ is signed by the turn it makes (φ > 0, the foot right of the
+//! path, turns left). Wu & Geyer (2013) steer their 3-D spring–mass runner by the foot's lateral
+//! placement in the same way. Turning the leg's azimuth about ẑ instead moves the foot only by
+//! ℓ0·cos α_o·sin φ and tilts the leg's sagittal angle with it: on the MuJoCo monopod
+//! (examples/anchor_mujoco/NOTES.md) that law needed three times the offset for the same turn and
+//! left a 16 ms flight and an unstable apex map at 0.5 rad/s and 5 m/s, where the lean runs.
 
 use crate::math::Vec3;
 use crate::model::running::RunningParams;
@@ -31,8 +37,9 @@ pub fn vbla_orientation(params: &RunningParams, v: &Vec3) -> Vec3 {
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LegPlacement {
-    /// VBLA, eq. (13), with the leg's azimuth turned by −`steering` about ẑ: φ > 0 (rad) puts
-    /// the foot right of the path and turns the body left (a positive yaw, REP-103).
+    /// VBLA, eq. (13), with the leg leaned by `steering` φ about the horizontal direction of
+    /// travel: φ > 0 (rad) puts the foot right of the path and turns the body left (a positive
+    /// yaw, REP-103). See [`leaned`].
     Vbla {
         /// Steering offset φ (rad).
         steering: f64,
@@ -63,13 +70,7 @@ impl LegPlacement {
         match *self {
             Self::Vbla { steering } => {
                 let o = vbla_orientation(params, v);
-                let o = o / o.norm();
-                if steering == 0.0 {
-                    return o;
-                }
-                // The rotation by −φ about ẑ.
-                let (s, c) = steering.sin_cos();
-                Vec3::new(c * o.x + s * o.y, c * o.y - s * o.x, o.z)
+                leaned(&(o / o.norm()), steering)
             }
             Self::FixedAttack { azimuth, angle } => {
                 let (sa, ca) = azimuth.sin_cos();
@@ -94,6 +95,21 @@ impl LegPlacement {
             Self::FixedAttack { azimuth, angle } => azimuth.is_finite() && angle.is_finite(),
         }
     }
+}
+
+/// A unit leg direction û in the vertical plane of travel, leaned by φ about the horizontal
+/// direction of travel ĥ = û_h/‖û_h‖: with û = a·ĥ + u_z·ẑ and r̂ = ĥ × ẑ (right of the path),
+/// d̂ = a·ĥ + u_z·cos φ·ẑ − u_z·sin φ·r̂, the rotation by −φ about ĥ. A leg with no horizontal
+/// part (no travel) is not leaned.
+#[inline]
+pub fn leaned(u: &Vec3, steering: f64) -> Vec3 {
+    let rho = u.x.hypot(u.y);
+    if steering == 0.0 || rho == 0.0 {
+        return *u;
+    }
+    let (s, c) = steering.sin_cos();
+    let k = u.z * s / rho;
+    Vec3::new(u.x - k * u.y, u.y + k * u.x, u.z * c)
 }
 
 /// The leg's angle below the horizontal for a leg direction d̂ (rad; §V-A's α_o in the plane).
