@@ -280,23 +280,31 @@ class AnchorController:
         return -u  # the hip torque acts on the leg; the torso gets −τ
 
     # ------------------------------------------------------------------ flight
-    def _plan_swing(self, s: RobotState, params: StrideParams):
-        """Predict the flight that is coming from the measured state (the template's touchdown
-        rule applied to the robot's own CoM state and floor estimate)."""
-        t_fl = predict_touchdown(s.hip_z, s.com_vx, s.com_vz, self.floor, params.leg_length,
+    def _time_to_touchdown(self, s: RobotState, params: StrideParams) -> float:
+        """Time from now to the template's touchdown from the measured CoM state (the template's
+        touchdown rule applied to the robot's own CoM state and floor estimate)."""
+        return predict_touchdown(s.hip_z, s.com_vx, s.com_vz, self.floor, params.leg_length,
                                  params.vbla_mu, params.gravity)
+
+    def _placement_angle(self, vx: float, vz: float, params: StrideParams) -> float:
+        """World leg angle of the placement law for the CoM velocity (vx, vz): the VBLA, eq. (13)."""
+        return vbla_angle(vx, vz, params.vbla_mu, params.gravity)
+
+    def _plan_swing(self, s: RobotState, params: StrideParams):
+        """Predict the flight that is coming from the measured state."""
+        t_fl = self._time_to_touchdown(s, params)
         self.plan = dict(t_td=s.t + t_fl, t_pred=s.t, q_cmd=max(s.leg_s, 0.0))
 
     def _swing(self, s: RobotState, params: StrideParams) -> tuple[float, float]:
         """Flight: minimum-time swing to the VBLA angle, leg shortened while swinging."""
         g, m, p = self.g, self.model, self.plan
-        mu, grav, l0 = params.vbla_mu, params.gravity, params.leg_length
+        grav, l0 = params.gravity, params.leg_length
         t = s.t
         phi = s.pitch + s.hip
         phid = s.pitch_rate + s.hip_rate
         # Refresh the touchdown prediction now and then (a push changes the velocity).
         if t - p["t_pred"] >= g.replan_period:
-            t_fl = predict_touchdown(s.hip_z, s.com_vx, s.com_vz, self.floor, l0, mu, grav)
+            t_fl = self._time_to_touchdown(s, params)
             p["t_td"], p["t_pred"] = t + t_fl, t
         to_td = p["t_td"] - t
         # Target: the VBLA angle, eq. (13), of the velocity predicted at touchdown, and ahead of
@@ -304,7 +312,7 @@ class AnchorController:
         # (rotates backwards) at ω_r into the touchdown: the foot meets the floor moving back,
         # which cuts the impact loss ½·m_u·v_foot².
         lead = min(max(to_td, 0.0), g.retraction_time)
-        phi_T = vbla_angle(s.com_vx, s.com_vz - grav * max(to_td, 0.0), mu, grav)
+        phi_T = self._placement_angle(s.com_vx, s.com_vz - grav * max(to_td, 0.0), params)
         phi_T -= g.retraction_rate * lead
         phid_T = g.retraction_rate if 0.0 < to_td < g.retraction_time else 0.0
         # Angle servo, minimum time under the torque limit: the rate reference brakes on the
