@@ -250,18 +250,19 @@ class HeadingController:
 
     A reference heading ψ_ref advances at the commanded yaw rate ψ̇_c (integrated over time, so
     a straight line is held when ψ̇_c = 0: the template's heading is neutral, nothing else holds
-    it). At each apex k, with measured heading ψ_k and the stride's expected period T:
+    it). At each apex k, with measured heading ψ_k:
 
-        Δψ_des = ψ̇_c·T + k_p·e + I,   e = wrap(ψ_ref − ψ_k),   I ← clamp(I + k_i·e, ±I_max)
-        φ      = clamp(Δψ_des / G, ±φ_max)
+        e = wrap(ψ_ref − ψ_k),   I ← clamp(I + k_i·e, ±I_max)
+        φ = clamp(φ_ff + (k_p·e + I)/G, ±φ_max)
 
-    ψ̇_c·T is the turn's feed-forward (the reference's advance over the stride), G the steering
-    map's gain at the commanded gait (``steering_gain``); the proportional part removes a heading
-    error in 1/k_p strides, the integral the robot's bias against the template's map.
+    φ_ff is the turn's feed-forward: the steady turn's φ* at the commanded speed and yaw rate
+    (``TurnGait.phi``; without it ψ̇_c·T/G, the linear steering map), G = ∂Δψ/∂φ there. The
+    proportional part removes a heading error by the fraction k_p per stride, the integral the
+    robot's bias against the template's map.
     """
 
     def __init__(self, k_p: float = 0.5, k_i: float = 0.05, i_max: float = 0.1,
-                 phi_max: float = 0.3, psi0: float = 0.0):
+                 phi_max: float = 0.5, psi0: float = 0.0):
         self.k_p, self.k_i, self.i_max, self.phi_max = k_p, k_i, i_max, phi_max
         self.psi_ref = psi0
         self.t_ref = None
@@ -273,13 +274,18 @@ class HeadingController:
             self.psi_ref += yaw_rate * (t - self.t_ref)
         self.t_ref = t
 
-    def error(self, psi: float) -> float:
-        return (self.psi_ref - psi + math.pi) % (2 * math.pi) - math.pi
+    def error(self, psi: float, offset: float = 0.0) -> float:
+        """wrap(ψ_ref + offset − ψ) [rad] (offset: a commanded direction of travel)."""
+        return (self.psi_ref + offset - psi + math.pi) % (2 * math.pi) - math.pi
 
-    def offset(self, t: float, psi: float, yaw_rate: float, period: float, gain: float) -> float:
+    def offset(self, t: float, psi: float, yaw_rate: float, gain: float,
+               phi_ff: float | None = None, period: float | None = None,
+               direction: float = 0.0) -> float:
         """φ for the stride that starts at the apex (t, heading ψ)."""
         self.advance(t, yaw_rate)
-        e = self.error(psi)
+        e = self.error(psi, direction)
         self.integral = min(max(self.integral + self.k_i * e, -self.i_max), self.i_max)
-        dpsi = yaw_rate * period + self.k_p * e + self.integral
-        return min(max(dpsi / gain, -self.phi_max), self.phi_max)
+        if phi_ff is None:
+            phi_ff = yaw_rate * period / gain
+        return min(max(phi_ff + (self.k_p * e + self.integral) / gain, -self.phi_max),
+                   self.phi_max)
