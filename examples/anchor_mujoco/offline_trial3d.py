@@ -208,7 +208,7 @@ def run_trial3d(cfg: Trial3DConfig) -> dict:
     pending_pushes = sorted(tuple(p) for p in cfg.pushes)
     push_until, push_f = -1.0, (0.0, 0.0)
     fell, fall_time, fall_reason = False, None, None
-    trace = []
+    trace, qpos_trace = [], []
     n_steps = int(round(cfg.sim_seconds / dt))
     wall0 = time.perf_counter()
     phase_prev = ctrl.phase
@@ -272,12 +272,15 @@ def run_trial3d(cfg: Trial3DConfig) -> dict:
         if ctrl.phase == "stance":
             cur["peak"] = max(cur["peak"], force)
             fn = state.foot_force
-            if fn > 300.0:
+            # The stance's friction demand, leaving out the first 10 ms (the touchdown impact:
+            # the retracting foot meets the floor moving and slides for a tick or two).
+            if fn > 300.0 and cur["td"] is not None and t - cur["td"] > 0.01:
                 cur["fric"] = max(cur["fric"], contact_friction_ratio(model, data))
         on = t < push_until
         data.xfrc_applied[torso, 0] = push_f[0] if on else 0.0
         data.xfrc_applied[torso, 1] = push_f[1] if on else 0.0
         if cfg.trace and k % 10 == 0:
+            qpos_trace.append(data.qpos.tolist())
             trace.append((t, com[0], com[1], com[2], v[0], v[1], v[2], roll, pitch,
                           *state.hip_pos, *state.leg_dir, state.leg_s,
                           1.0 if ctrl.phase == "stance" else 0.0, force, tau_r, tau_p))
@@ -304,7 +307,8 @@ def run_trial3d(cfg: Trial3DConfig) -> dict:
                            pushes=cfg.pushes, gains=dataclasses.asdict(cfg.gains),
                            gains3d=dataclasses.asdict(cfg.gains3d)),
                gaits={f"{k[0]}:{k[1]}": dataclasses.asdict(g) for k, g in table.cache.items()},
-               strides=strides, trace=trace if cfg.trace else None)
+               strides=strides, trace=trace if cfg.trace else None,
+               qpos=qpos_trace if cfg.trace else None)
     if cfg.template_path:
         res["template_path"] = template_path(base, table, cmds, cfg, data.time)
     return res
@@ -376,26 +380,32 @@ def fit_circle(x, y) -> tuple[float, float, float]:
 
 
 def circle_metrics(strides, t0: float, t1: float) -> list[dict]:
-    """Per full circle (heading advanced by 2π) of the strides in [t0, t1): mean yaw rate,
-    fitted radius, mean speed."""
+    """Per full circle of the command given at t0 (until t1): windows [t0 + k·T, t0 + (k+1)·T],
+    T = 2π/|ψ̇_c|. Mean yaw rate = the robot's heading change over the window / T (heading
+    interpolated linearly between measured apexes: it turns only in stance, which is centred
+    between two apexes, so the interpolation is good to ~10 % of one stride's turn), radius
+    fitted (Kåsa) to the apexes inside the window, mean apex speed."""
     seg = [s for s in strides if t0 <= s["t_apex"] < t1]
+    if not seg or seg[-1]["commanded_yaw_rate"] == 0.0:
+        return []
+    wz = seg[-1]["commanded_yaw_rate"]
+    period = 2 * math.pi / abs(wz)
+    t = np.array([s["t_apex"] for s in strides])
+    psi = np.array([s["heading"] for s in strides])
     out = []
-    i = 0
-    while i < len(seg):
-        j = i
-        while j < len(seg) and abs(seg[j]["heading"] - seg[i]["heading"]) < 2 * math.pi:
-            j += 1
-        if j >= len(seg):
+    k = 0
+    while True:
+        a, b = t0 + k * period, t0 + (k + 1) * period
+        if b > min(t1, t[-1]) + 1e-9:
             break
-        s0, s1 = seg[i], seg[j]
-        rate = (s1["heading"] - s0["heading"]) / (s1["t_apex"] - s0["t_apex"])
-        pts = seg[i:j + 1]
+        pts = [s for s in strides if a <= s["t_apex"] <= b]
+        dpsi = float(np.interp(b, t, psi) - np.interp(a, t, psi))
         _, _, r = fit_circle([p["x"] for p in pts], [p["y"] for p in pts])
-        out.append(dict(t_start=s0["t_apex"], t_end=s1["t_apex"], strides=j - i, yaw_rate=rate,
-                        commanded_yaw_rate=s0["commanded_yaw_rate"], radius=r,
-                        commanded_radius=s0["commanded_speed"] / abs(s0["commanded_yaw_rate"]),
+        out.append(dict(t_start=a, t_end=b, strides=len(pts), yaw_rate=dpsi / period,
+                        heading_change=dpsi, commanded_yaw_rate=wz, radius=r,
+                        commanded_radius=pts[-1]["commanded_speed"] / abs(wz),
                         mean_speed=float(np.mean([p["apex_speed"] for p in pts]))))
-        i = j
+        k += 1
     return out
 
 
@@ -454,7 +464,7 @@ CIRCLE_T = 2 * math.pi / 0.5   # one circle at 0.5 rad/s [s]
 
 def scenario(name: str) -> Trial3DConfig:
     if name == "straight":
-        return Trial3DConfig(sim_seconds=106.0, v0=5.46)
+        return Trial3DConfig(sim_seconds=112.0, v0=5.46)
     if name == "circles":
         return Trial3DConfig(sim_seconds=3.0 + 3 * CIRCLE_T + 1.0, v0=5.0,
                              cmd_vel=[(3.0, 5.0, 0.0, 0.5)])
@@ -486,8 +496,10 @@ def push_recovery(res: dict, window: int = 15, bound_deg: float = 5.0) -> list[d
         errs = [math.degrees(abs(heading_error(s))) for s in st[i0:]]
         back = next((i for i in range(len(errs)) if all(e <= bound_deg for e in
                                                           errs[i:i + 30])), None)
+        back1 = next((i for i in range(len(errs)) if all(e <= 1.0 for e in errs[i:i + 30])),
+                     None)
         out.append(dict(t=p[0], impulse=p[1:], max_heading_error_deg=max(errs[:30]),
-                        strides_until_within_5deg=back,
+                        strides_until_within_5deg=back, strides_until_within_1deg=back1,
                         max_speed_dev=max(abs(s["apex_speed"] - s["commanded_speed"])
                                           / s["commanded_speed"] for s in st[i0:i0 + 30])))
     return out
@@ -540,55 +552,73 @@ def figure(path: str, res: dict, title: str = ""):
     plt.close(fig)
 
 
-def animation(path: str, cfg: Trial3DConfig, seconds: float = 4.0, fps: int = 25):
-    """A short animation: MuJoCo's offscreen renderer where it works here (MUJOCO_GL=egl or
-    osmesa), otherwise a stick figure drawn from the trace with matplotlib's 'pillow' writer."""
-    cfg = dataclasses.replace(cfg, sim_seconds=seconds, trace=True)
+def animation(path: str, cfg: Trial3DConfig, t_from: float = 3.0, t_to: float = 9.0,
+              fps: int = 20) -> str:
+    """A short animation of the robot from t_from to t_to: MuJoCo's offscreen renderer where it
+    works here (MUJOCO_GL=egl; osmesa is tried too), otherwise a stick figure drawn from the
+    trace with matplotlib's 'pillow' writer. Returns which of the two it made."""
+    cfg = dataclasses.replace(cfg, sim_seconds=t_to, trace=True, template_path=False)
     res = run_trial3d(cfg)
-    tr = np.array(res["trace"])
-    frames = tr[:: max(int(round(1.0 / fps / 0.005)), 1)]
+    every = max(int(round(1.0 / fps / 0.005)), 1)
+    keep = [i for i, r in enumerate(res["trace"]) if r[0] >= t_from][::every]
     try:
-        return _render_mujoco(path, cfg, seconds, fps)
+        _render_mujoco(path, [res["qpos"][i] for i in keep], fps)
+        return "MuJoCo offscreen renderer (MUJOCO_GL=" + os.environ.get("MUJOCO_GL", "") + ")"
     except Exception as e:  # noqa: BLE001 - any renderer failure falls back to the drawing
         print(f"MuJoCo offscreen rendering unavailable ({type(e).__name__}: {e}); "
               "drawing a stick figure")
+    tr = np.array(res["trace"])
+    frames = tr[keep]
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation, PillowWriter
 
-    fig = plt.figure(figsize=(6, 4.5))
+    fig = plt.figure(figsize=(5, 4))
     ax = fig.add_subplot(projection="3d")
 
     def draw(i):
         ax.cla()
         r = frames[i]
-        hip = r[10:13]
-        d = r[13:16]
+        hip, d = r[10:13], r[13:16]
         foot = hip + (1.0 - r[16]) * d
         ax.plot(tr[:, 1], tr[:, 2], 0 * tr[:, 1], "k:", lw=0.5)
         ax.plot([hip[0], foot[0]], [hip[1], foot[1]], [hip[2], foot[2]], "-", lw=3,
                 color="tab:red" if r[17] > 0.5 else "tab:orange")
-        ax.plot([hip[0], hip[0]], [hip[1], hip[1]], [hip[2], hip[2] + 0.5], "-", lw=6,
-                color="tab:blue")
+        ax.plot([hip[0]] * 2, [hip[1]] * 2, [hip[2], hip[2] + 0.5], "-", lw=6, color="tab:blue")
         ax.set_xlim(hip[0] - 1.5, hip[0] + 1.5)
         ax.set_ylim(hip[1] - 1.5, hip[1] + 1.5)
         ax.set_zlim(0, 2)
         ax.set_title(f"t = {r[0]:.2f} s")
 
-    anim = FuncAnimation(fig, draw, frames=len(frames))
-    anim.save(path, writer=PillowWriter(fps=fps))
+    FuncAnimation(fig, draw, frames=len(frames)).save(path, writer=PillowWriter(fps=fps))
     plt.close(fig)
-    return "stick figure"
+    return "stick figure (matplotlib)"
 
 
-def _render_mujoco(path, cfg, seconds, fps):
+def _render_mujoco(path: str, qposes, fps: int):
+    """Replays the recorded joint positions through MuJoCo's renderer, camera following the
+    torso; writes a GIF with Pillow."""
+    if "MUJOCO_GL" not in os.environ:
+        os.environ["MUJOCO_GL"] = "egl"
     from PIL import Image
 
     model = mujoco.MjModel.from_xml_path(os.path.join(HERE, "monopod3d.xml"))
+    data = mujoco.MjData(model)
     renderer = mujoco.Renderer(model, 240, 320)
-    del renderer
-    raise RuntimeError("not wired")  # replaced below when rendering works
+    cam = mujoco.MjvCamera()
+    cam.distance, cam.elevation, cam.azimuth = 4.5, -20.0, 135.0
+    images = []
+    for q in qposes:
+        data.qpos[:] = q
+        mujoco.mj_forward(model, data)
+        cam.lookat[:] = (data.qpos[0], data.qpos[1], 0.6)
+        renderer.update_scene(data, camera=cam)
+        images.append(Image.fromarray(renderer.render()).convert("P", palette=Image.ADAPTIVE,
+                                                                  colors=64))
+    renderer.close()
+    images[0].save(path, save_all=True, append_images=images[1:], duration=int(1000 / fps),
+                   loop=0, optimize=True)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -653,7 +683,7 @@ def robot_limit(rates, v: float = 5.0, steering: str = "lean") -> list[dict]:
         except ValueError as e:
             out.append(dict(yaw_rate=wz, kept=False, reason=str(e)))
             continue
-        circles = [c for c in circle_metrics(res["strides"], 11.0, math.inf)]
+        circles = circle_metrics(res["strides"], 3.0, math.inf)
         ok = (not res["fell"]) and bool(circles) and \
             abs(circles[0]["yaw_rate"] / wz - 1) <= 0.02
         out.append(dict(yaw_rate=wz, kept=ok, fell=res["fell"], fall_reason=res["fall_reason"],
@@ -668,24 +698,102 @@ def robot_limit(rates, v: float = 5.0, steering: str = "lean") -> list[dict]:
 SCENARIOS = ("straight", "circles", "circles_cw", "figure8", "speed_turn", "pushes")
 
 
+def _circles_text(summ: dict) -> str:
+    rows = []
+    for seg in summ["segments"]:
+        for c in seg.get("circles", []):
+            rows.append(f"ψ̇ {c['commanded_yaw_rate']:+.1f}: {c['yaw_rate']:+.4f} rad/s "
+                        f"({100 * (c['yaw_rate'] / c['commanded_yaw_rate'] - 1):+.2f} %), "
+                        f"R {c['radius']:.2f} m ({100 * (c['radius'] / c['commanded_radius'] - 1):+.1f} %), "
+                        f"v {c['mean_speed']:.3f} m/s")
+    return "; ".join(rows)
+
+
+def write_summary(path: str = os.path.join(RESULTS, "summary3d.md")):
+    """results/summary3d.md from the scenario JSONs of results/ (run them first)."""
+    lines = ["# 3-D monopod, offline (offline_trial3d.py)", "",
+             "Impedance control unless noted; ε = 30, μ = 0.493, k_I = 0.05, lean steering, "
+             "heading k_p = 0.5, k_i = 0.05. Regenerate: `offline_trial3d.py --scenario X` for "
+             "each scenario, then `--summary`.", "",
+             "| scenario | fell | strides | max roll / pitch [°] | friction max | "
+             "peak leg force max [N] | result |", "|---|---|---|---|---|---|---|"]
+    for name in (*SCENARIOS, "figure8_force"):
+        f = os.path.join(RESULTS, f"{name}3d.json")
+        if not os.path.exists(f):
+            continue
+        with open(f) as fh:
+            summ = full_summary(name, json.load(fh))
+        extra = []
+        if name == "straight":
+            extra.append(f"max |heading| {summ['max_abs_heading_deg']:.4f}°, lateral drift "
+                         f"{100 * summ['lateral_drift_m']:.2f} cm, speed RMS(last 10) "
+                         f"{100 * summ['segments'][0]['rms_last10']:.3f} %")
+        for seg in summ["segments"]:
+            if seg["t_start"] > 0 and seg.get("settle_strides") is not None:
+                extra.append(f"from {seg['t_start']:.1f} s (v {seg['commanded_speed']}, ψ̇ "
+                             f"{seg['commanded_yaw_rate']:+.1f}): speed within 2 % after "
+                             f"{seg['settle_strides']} strides, max |e| after 25 "
+                             f"{100 * (seg['max_err_after_25'] or 0):.2f} %, heading error after 25"
+                             f" ≤ {seg['max_abs_heading_error_deg_after_25']:.2f}°")
+        c = _circles_text(summ)
+        if c:
+            extra.append("circles: " + c)
+        if "figure8_closure_m" in summ:
+            extra.append(f"figure-8 ends {summ['figure8_closure_m']:.2f} m from its start")
+        for p in summ.get("pushes", []):
+            extra.append(f"push {p['impulse']} N·s at {p['t']:.0f} s: heading error max "
+                         f"{p['max_heading_error_deg']:.1f}°, within 5° after "
+                         f"{p['strides_until_within_5deg']} strides (within 1° after "
+                         f"{p.get('strides_until_within_1deg')}), speed dev max "
+                         f"{100 * p['max_speed_dev']:.1f} %")
+        lines.append(f"| {name} | {summ['fell']} | {summ['strides']} | "
+                     f"{summ['max_roll_deg']:.1f} / {summ['max_pitch_deg']:.1f} | "
+                     f"{summ['max_friction_ratio']:.2f} | {summ['max_peak_leg_force']:.0f} | "
+                     + "<br>".join(extra) + " |")
+    f = os.path.join(RESULTS, "limit3d.json")
+    if os.path.exists(f):
+        with open(f) as fh:
+            lim = json.load(fh)
+        tl = lim["template"]
+        lines += ["", "## The limit at 5 m/s", "",
+                  f"Template (steady turns, continuation in ψ̇): largest {tl['yaw_rate']:.2f} rad/s "
+                  f"(radius {tl['radius']:.2f} m); the sweep ended by: {tl['ended_by']}.", "",
+                  "| ψ̇ [rad/s] | robot keeps it | circle's mean yaw rate | radius [m] | "
+                  "max roll [°] | friction max |", "|---|---|---|---|---|---|"]
+        for r in lim["robot"]:
+            c = r.get("circle") or {}
+            lines.append(f"| {r['yaw_rate']} | {r['kept']} {r.get('fall_reason') or ''} | "
+                         f"{c.get('yaw_rate', float('nan')):.4f} | {c.get('radius', float('nan')):.2f} | "
+                         f"{r.get('max_roll_deg') or float('nan'):.1f} | "
+                         f"{r.get('max_friction_ratio') or float('nan'):.2f} |")
+    with open(path, "w") as fh:
+        fh.write("\n".join(lines) + "\n")
+    return path
+
+
+def full_summary(name: str, res: dict) -> dict:
+    """The scenario's acceptance figures: ``summarise`` plus pushes, figure-8 closure, drift."""
+    summ = summarise(name, res)
+    st = res["strides"]
+    cfg = res["config"]
+    if cfg["pushes"]:
+        summ["pushes"] = push_recovery(res)
+    if name.startswith("figure8") and st:
+        cmds = cfg["cmd_vel"]
+        start = next(s for s in reversed(st) if s["t_apex"] <= cmds[0][0])
+        end = next((s for s in st if s["t_apex"] >= cmds[2][0]), st[-1])
+        summ["figure8_closure_m"] = math.hypot(end["x"] - start["x"], end["y"] - start["y"])
+    if name == "straight" and st:
+        summ["lateral_drift_m"] = st[-1]["y"]
+        summ["max_abs_heading_deg"] = math.degrees(max(abs(s["heading"]) for s in st))
+    return summ
+
+
 def run_named(name: str, control: str = "impedance", steering: str = "lean") -> dict:
     cfg = dataclasses.replace(scenario(name), control=control, steering=steering,
                               template_path=True)
     res = run_trial3d(cfg)
-    summ = summarise(name, res)
-    if cfg.pushes:
-        summ["pushes"] = push_recovery(res)
-    if name == "figure8":
-        st = res["strides"]
-        t8 = cfg.cmd_vel[0][0]
-        start = next(s for s in reversed(st) if s["t_apex"] <= t8)
-        end = next(s for s in st if s["t_apex"] >= cfg.cmd_vel[2][0])
-        summ["figure8_closure_m"] = math.hypot(end["x"] - start["x"], end["y"] - start["y"])
-    if name == "straight":
-        st = res["strides"]
-        summ["lateral_drift_m"] = st[-1]["y"]
-        summ["max_abs_heading_deg"] = math.degrees(max(abs(s["heading"]) for s in st))
-    res["summary"] = summ
+    res["summary"] = full_summary(name + ("_force" if control == "force" else ""), res)
     return res
 
 
@@ -704,12 +812,17 @@ def main(argv=None):
     ap.add_argument("--json", metavar="OUT")
     ap.add_argument("--figure", metavar="OUT.png")
     ap.add_argument("--animation", metavar="OUT.gif")
+    ap.add_argument("--summary", action="store_true",
+                    help="write results/summary3d.md from the scenario JSONs in results/")
     a = ap.parse_args(argv)
+    if a.summary:
+        print(write_summary())
+        return
     if a.scenario == "limit":
         base = TemplateParams(energy_regulation=30.0)
         tl = template_limit(base, a.steering)
         print("template:", json.dumps(tl))
-        rl = robot_limit([0.5, 0.7, 0.9, 1.1, 1.3], steering=a.steering)
+        rl = robot_limit([0.7, 0.9, 1.1, 1.3, 1.5], steering=a.steering)
         out = dict(template=tl, robot=rl)
         with open(a.json or os.path.join(RESULTS, "limit3d.json"), "w") as f:
             json.dump(out, f, indent=1)
@@ -721,6 +834,11 @@ def main(argv=None):
             json.dump(res, f, indent=1)
         figure(a.figure or os.path.join(RESULTS, f"{tag}3d.png"), res, tag)
         print(json.dumps(res["summary"], indent=1))
+        if a.animation:
+            cfg = dataclasses.replace(scenario(a.scenario), control=a.control,
+                                      steering=a.steering)
+            t_from = cfg.cmd_vel[0][0] if cfg.cmd_vel else 0.0
+            print("animation:", animation(a.animation, cfg, t_from, t_from + 6.0))
         return
     if a.scenario:
         cfg = scenario(a.scenario)
@@ -740,7 +858,8 @@ def main(argv=None):
     if a.figure:
         figure(a.figure, res, a.scenario or "")
     if a.animation:
-        print("animation:", animation(a.animation, cfg))
+        t_from = cfg.cmd_vel[0][0] if cfg.cmd_vel else 0.0
+        print("animation:", animation(a.animation, cfg, t_from, t_from + 6.0))
     print(json.dumps(summ, indent=1))
 
 
