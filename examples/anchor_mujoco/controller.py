@@ -170,9 +170,16 @@ def predict_touchdown(hip_z: float, vx: float, vz: float, floor: float, l0: floa
         ox, oz = (1.0 - mu) * vx, (1.0 - mu) * vzt - mu * g
         return hip_z + vz * t - 0.5 * g * t * t + l0 * oz / math.hypot(ox, oz) - floor
 
+    return descending_root(f, t_a, g)
+
+
+def descending_root(f, t_a: float, g: float) -> float:
+    """The time at which the foot clearance f(t) (> 0 above the floor) reaches 0 after the apex
+    t_a, by bisection (40 halvings of the free-fall bound); t_a if there is no clearance at the
+    apex (touchdown is imminent)."""
     fa = f(t_a)
     if fa <= 0.0:
-        return t_a  # no clearance at the apex: touchdown is imminent
+        return t_a
     lo, hi = t_a, t_a + math.sqrt(2.0 * fa / g) + 1e-6
     for _ in range(40):
         mid = 0.5 * (lo + hi)

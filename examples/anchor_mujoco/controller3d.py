@@ -34,8 +34,8 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from controller import (FLIGHT, STANCE, AnchorController, ForceReference, Gains,  # noqa: F401
-                        RobotModel, RobotState, StrideParams, vbla_angle)
+from controller import (STANCE, AnchorController, ForceReference, Gains,
+                        RobotModel, RobotState, StrideParams, descending_root, vbla_angle)
 from template3d import vbla_direction3d
 
 
@@ -75,9 +75,12 @@ class RobotState3D:
 class Gains3D:
     """What the third dimension adds to ``controller.Gains`` (which keeps its meaning)."""
 
-    # Lateral lean servo in flight: ω_n 40 rad/s, critically damped (as fast as the planar
-    # swing's proportional part, 40 s⁻¹; the lean moves ≤ 0.3 rad, well within the torque).
-    lean_omega: float = 40.0
+    # Lateral lean servo in flight: ω_n 80 rad/s, critically damped (settles in ~50 ms). The
+    # lean target comes with φ at the apex, so the servo has only apex → touchdown (45-60 ms)
+    # to move it; at the figure-8's reversal (Δφ ≈ 0.45 rad) a 40 rad/s servo touched down
+    # 0.06-0.12 rad short of the target (NOTES.md). The torque limit makes it bang-bang for
+    # large moves.
+    lean_omega: float = 80.0
     lean_zeta: float = 1.0
     # Stance posture on both tilt axes: the planar pitch PD (1500 N·m/rad, 120 N·m·s/rad:
     # ω_n 18 rad/s, ζ 0.71 on 4.71 kg·m²; roll and pitch inertia are equal).
@@ -113,18 +116,7 @@ class SagittalController(AnchorController):
             uz = vbla_direction3d(mu, g, vx, 0.0, vz - g * t, phi, self.steering)[2]
             return s.hip_z + vz * t - 0.5 * g * t * t + l0 * uz - self.floor
 
-        t_a = max(vz, 0.0) / g
-        fa = f(t_a)
-        if fa <= 0.0:
-            return t_a
-        lo, hi = t_a, t_a + math.sqrt(2.0 * fa / g) + 1e-6
-        for _ in range(40):
-            mid = 0.5 * (lo + hi)
-            if f(mid) > 0.0:
-                lo = mid
-            else:
-                hi = mid
-        return hi
+        return descending_root(f, max(vz, 0.0) / g, g)
 
 
 class AnchorController3D:

@@ -43,8 +43,9 @@ sys.path.insert(0, HERE)
 from controller import Gains, RobotModel, StrideParams  # noqa: E402
 from controller3d import AnchorController3D, Gains3D, RobotState3D  # noqa: E402
 from offline_trial import delta_for_stride  # noqa: E402
-from template3d import (HeadingController, TemplateParams, TurnGait,  # noqa: E402
-                        next_apex3d)
+from template3d import (HeadingController, StrideReference, TemplateParams,  # noqa: E402
+                        TurnGait, next_apex3d)
+from controller import ForceReference  # noqa: E402
 
 RESULTS = os.path.join(HERE, "results")
 
@@ -54,26 +55,30 @@ RESULTS = os.path.join(HERE, "results")
 # ---------------------------------------------------------------------------------------------
 
 class TurnTable:
-    """TurnGait per (speed, yaw rate), solved once (the node does this off the loop)."""
+    """TurnGait per (speed, yaw rate) on a grid of ``step`` in ψ̇, solved once (the node does this
+    off the loop): a continuation in ψ̇ from the straight gait (the steady turn's basin is
+    narrow), every grid point kept, so that a ramped yaw rate finds its gait."""
 
-    def __init__(self, base: TemplateParams, steering: str):
-        self.base, self.steering = base, steering
+    def __init__(self, base: TemplateParams, steering: str, step: float = 0.05):
+        self.base, self.steering, self.step = base, steering, step
         self.cache: dict[tuple, TurnGait] = {}
 
     def get(self, v: float, wz: float) -> TurnGait:
-        key = (round(v, 6), round(wz, 6))
+        n = int(round(wz / self.step))
+        key = (round(v, 6), n)
         if key not in self.cache:
-            # Continuation in ψ̇ from the straight gait (the steady turn's basin is narrow).
-            straight = self.cache.get((key[0], 0.0))
-            if straight is None:
-                straight = TurnGait.solve(self.base, v, 0.0, self.steering)
-                self.cache[(key[0], 0.0)] = straight
-            g = straight
-            n = max(int(math.ceil(abs(wz) / 0.1)), 1)
-            for i in range(1, n + 1):
-                g = TurnGait.solve(self.base, v, wz * i / n, self.steering,
-                                   guess=(g.delta, g.apex_height, g.phi))
-            self.cache[key] = g
+            g = self.cache.get((key[0], 0))
+            if g is None:
+                g = TurnGait.solve(self.base, v, 0.0, self.steering)
+                self.cache[(key[0], 0)] = g
+            sign = 1 if n > 0 else -1
+            for i in range(1, abs(n) + 1):
+                k = (key[0], sign * i)
+                if k not in self.cache:
+                    self.cache[k] = TurnGait.solve(self.base, v, sign * i * self.step,
+                                                   self.steering,
+                                                   guess=(g.delta, g.apex_height, g.phi))
+                g = self.cache[k]
         return self.cache[key]
 
 
@@ -138,6 +143,11 @@ class Trial3DConfig:
     steering: str = "lean"
     heading_kp: float = 0.5
     heading_ki: float = 0.05
+    yaw_accel: float = 2.0    # largest change of the commanded yaw rate [rad/s²]
+    # The heading reference advances at the shaped yaw rate ("shaped"), or at the commanded one
+    # ("command": the shaping then only eases the feed-forward, and the heading feedback has
+    # to catch up the ramp's lag, 0.25 rad at a ±0.5 rad/s reversal: fell, NOTES.md).
+    heading_reference: str = "shaped"
     gains: Gains = dataclasses.field(default_factory=Gains)
     gains3d: Gains3D = dataclasses.field(default_factory=Gains3D)
     trace: bool = False
@@ -157,10 +167,10 @@ def run_trial3d(cfg: Trial3DConfig) -> dict:
     base = TemplateParams(energy_regulation=cfg.eps, vbla_mu=cfg.mu)
     table = TurnTable(base, cfg.steering)
     cmds = sorted(tuple(c) for c in cfg.cmd_vel)
-    v_c, dir_c, wz_c = command_at(cmds, 0.0, cfg.v0)
+    v_c, dir_c, _ = command_at(cmds, 0.0, cfg.v0)
+    wz_c = 0.0   # the shaped yaw rate (released running straight)
     for c in cmds:  # precompute off the loop
         table.get(math.hypot(c[1], c[2]), c[3])
-    gait = table.get(v_c, wz_c)
 
     model = mujoco.MjModel.from_xml_path(os.path.join(HERE, "monopod3d.xml"))
     data = mujoco.MjData(model)
@@ -213,12 +223,18 @@ def run_trial3d(cfg: Trial3DConfig) -> dict:
     wall0 = time.perf_counter()
     phase_prev = ctrl.phase
     last_apex = None
+    reference, t_ref0 = None, 0.0
     for k in range(n_steps):
         t = data.time
         state, com = sensors.read(data)
         v = state.com_vel
-        v_c, dir_c, wz_c = command_at(cmds, t, cfg.v0)
-        heading_ctl.advance(t, wz_c)
+        v_c, dir_c, wz_cmd = command_at(cmds, t, cfg.v0)
+        # Command shaping: the yaw rate follows the command at most at `yaw_accel` (a step of
+        # ψ̇ would ask the first turning stride for the whole steady turn's lean and δ at once).
+        dw = cfg.yaw_accel * dt
+        wz_c = min(max(wz_cmd, wz_c - dw), wz_c + dw)
+        wz_ref = wz_cmd if cfg.heading_reference == "command" else wz_c
+        heading_ctl.advance(t, wz_ref)
         # ---- measured apex: speed regulator, heading controller, the template's stride from it
         if prev_vz > 0.0 >= v[2] and t - cur["t0"] > 0.1:
             h_m = com[2] - ctrl.floor
@@ -230,7 +246,7 @@ def run_trial3d(cfg: Trial3DConfig) -> dict:
             delta, integ = delta_for_stride(v_m, h_m, v_c, gait.as_speed_gait(base.alpha),
                                             integ, cfg.k_i)
             # Heading: the reference plus the commanded direction of travel atan2(VY, VX).
-            phi = heading_ctl.offset(t, heading_unwrapped, wz_c, gait.steering_gain,
+            phi = heading_ctl.offset(t, heading_unwrapped, wz_ref, gait.steering_gain,
                                      phi_ff=gait.phi, direction=dir_c)
             ctrl.set_offset(phi)
             params = stride_params(delta)
@@ -239,7 +255,7 @@ def run_trial3d(cfg: Trial3DConfig) -> dict:
                 tmpl = template_stride(base, last_apex) if last_apex else None
                 rec = dict(t_apex=t, x=com[0], y=com[1], apex_speed=v_m, apex_height=h_m,
                            heading=heading_unwrapped, commanded_speed=v_c,
-                           commanded_yaw_rate=wz_c,
+                           commanded_yaw_rate=wz_cmd, shaped_yaw_rate=wz_c,
                            heading_ref=heading_ctl.psi_ref + dir_c,
                            heading_integral=heading_ctl.integral,
                            period=t - cur["t0"],
@@ -249,22 +265,42 @@ def run_trial3d(cfg: Trial3DConfig) -> dict:
                            roll_max_deg=math.degrees(cur["roll"]),
                            friction_ratio_max=cur["fric"],
                            delta=delta, integral=integ, phi=phi,
+                           touchdown_leg=cur.get("td_leg"),
                            template=tmpl)
                 strides.append(rec)
             last_apex = dict(state=(com[0], com[1], h_m, v[0], v[1]), delta=delta, phi=phi,
                              steering=cfg.steering)
+            if cfg.control == "force":
+                # Force mode: the template resynced at this measured apex (feedback: resync).
+                try:
+                    reference = StrideReference(base.with_amplitude(delta), last_apex["state"],
+                                                phi, steering=cfg.steering)
+                    t_ref0 = t
+                except ValueError:
+                    reference = None
             cur = dict(blank, t0=t)
             if pending_pushes and t >= pending_pushes[0][0]:
                 _, ix, iy = pending_pushes.pop(0)
                 push_until, push_f = t + 0.01, (ix / 0.01, iy / 0.01)
         prev_vz = v[2]
 
-        force, tau_r, tau_p = ctrl.step(state, params)
+        ref = None
+        if cfg.control == "force":
+            ref = ForceReference(0.0, 0.0, 0.0, False)
+            if reference is not None:
+                on, f_ref, s_ref, sd_ref = reference.at(t - t_ref0)
+                ref = ForceReference(f_ref, s_ref, sd_ref, on)
+        force, tau_r, tau_p = ctrl.step(state, params, ref)
         data.ctrl[act["leg"]] = force
         data.ctrl[act["hip_roll"]] = tau_r
         data.ctrl[act["hip_pitch"]] = tau_p
         if ctrl.phase != phase_prev:
             cur["td" if ctrl.phase == "stance" else "lo"] = t
+            if ctrl.phase == "stance":
+                # The leg at touchdown against its target: sagittal angle and lean [rad].
+                cur["td_leg"] = dict(alpha=ctrl.angles[0], beta=ctrl.angles[1],
+                                     alpha_target=ctrl.sag.debug[0],
+                                     beta_target=ctrl.sag.lean_target, s=state.leg_s)
             phase_prev = ctrl.phase
         roll, pitch = tilt_angles(state.torso_axes, ctrl.heading)
         cur["roll"] = max(cur["roll"], abs(roll))
@@ -300,13 +336,16 @@ def run_trial3d(cfg: Trial3DConfig) -> dict:
             break
     wall = time.perf_counter() - wall0
     res = dict(fell=fell, fall_time=fall_time, fall_reason=fall_reason, sim_seconds=data.time,
+               force_ref_mismatch_s=ctrl.sag.ref_mismatch_ticks * dt,
                wall_seconds=wall, realtime_factor=data.time / wall if wall else None,
                config=dict(control=cfg.control, eps=cfg.eps, mu=cfg.mu, k_i=cfg.k_i,
                            steering=cfg.steering, heading_kp=cfg.heading_kp,
+                           yaw_accel=cfg.yaw_accel, heading_reference=cfg.heading_reference,
                            heading_ki=cfg.heading_ki, v0=cfg.v0, cmd_vel=cmds,
                            pushes=cfg.pushes, gains=dataclasses.asdict(cfg.gains),
                            gains3d=dataclasses.asdict(cfg.gains3d)),
-               gaits={f"{k[0]}:{k[1]}": dataclasses.asdict(g) for k, g in table.cache.items()},
+               gaits={f"{g.speed}:{g.yaw_rate:.3f}": dataclasses.asdict(g)
+                      for g in table.cache.values()},
                strides=strides, trace=trace if cfg.trace else None,
                qpos=qpos_trace if cfg.trace else None)
     if cfg.template_path:
@@ -345,8 +384,11 @@ def template_path(base, table, cmds, cfg, t_end) -> list:
     hc = HeadingController(k_p=cfg.heading_kp, k_i=cfg.heading_ki)
     hc.advance(0.0, 0.0)
     t, integ, psi_u, out = 0.0, 0.0, 0.0, [(0.0, 0.0, 0.0, 0.0)]
+    wz_c = 0.0
     while t < t_end:
-        v_c, dir_c, wz_c = command_at(cmds, t, cfg.v0)
+        v_c, dir_c, wz_cmd = command_at(cmds, t, cfg.v0)
+        dw = cfg.yaw_accel * g0.period   # the same command shaping, per stride
+        wz_c = min(max(wz_cmd, wz_c - dw), wz_c + dw)
         g = table.get(v_c, wz_c)
         # The reference advances piecewise at the commanded rate (as the robot's per tick).
         seg = [c[0] for c in cmds if hc.t_ref < c[0] <= t]
@@ -379,26 +421,30 @@ def fit_circle(x, y) -> tuple[float, float, float]:
     return float(a), float(b), float(math.sqrt(c + a * a + b * b))
 
 
-def circle_metrics(strides, t0: float, t1: float) -> list[dict]:
+def circle_metrics(strides, t0: float, t1: float, shift: float = 0.0,
+                   fit_until: float = math.inf) -> list[dict]:
     """Per full circle of the command given at t0 (until t1): windows [t0 + k·T, t0 + (k+1)·T],
     T = 2π/|ψ̇_c|. Mean yaw rate = the robot's heading change over the window / T (heading
     interpolated linearly between measured apexes: it turns only in stance, which is centred
     between two apexes, so the interpolation is good to ~10 % of one stride's turn), radius
-    fitted (Kåsa) to the apexes inside the window, mean apex speed."""
+    fitted (Kåsa) to the apexes inside the window, mean apex speed. ``shift`` moves the windows
+    later: by half the yaw-rate ramp of the command shaping, they are the circles of the shaped
+    command (a linear ramp over τ turns the heading as a step at τ/2 would); the radius is
+    fitted to the apexes before ``fit_until`` only (a speed step right after the segment)."""
     seg = [s for s in strides if t0 <= s["t_apex"] < t1]
-    if not seg or seg[-1]["commanded_yaw_rate"] == 0.0:
+    if not seg or seg[0]["commanded_yaw_rate"] == 0.0:
         return []
-    wz = seg[-1]["commanded_yaw_rate"]
+    wz = seg[0]["commanded_yaw_rate"]
     period = 2 * math.pi / abs(wz)
     t = np.array([s["t_apex"] for s in strides])
     psi = np.array([s["heading"] for s in strides])
     out = []
     k = 0
     while True:
-        a, b = t0 + k * period, t0 + (k + 1) * period
+        a, b = t0 + shift + k * period, t0 + shift + (k + 1) * period
         if b > min(t1, t[-1]) + 1e-9:
             break
-        pts = [s for s in strides if a <= s["t_apex"] <= b]
+        pts = [s for s in strides if a <= s["t_apex"] <= min(b, fit_until)]
         dpsi = float(np.interp(b, t, psi) - np.interp(a, t, psi))
         _, _, r = fit_circle([p["x"] for p in pts], [p["y"] for p in pts])
         out.append(dict(t_start=a, t_end=b, strides=len(pts), yaw_rate=dpsi / period,
@@ -446,8 +492,12 @@ def summarise(name: str, res: dict) -> dict:
         d = dict(t_start=a, commanded_speed=seg[-1]["commanded_speed"],
                  commanded_yaw_rate=seg[-1]["commanded_yaw_rate"], strides=len(seg),
                  **speed_settle(st, a, b))
-        if seg[-1]["commanded_yaw_rate"] != 0.0:
+        if seg[0]["commanded_yaw_rate"] != 0.0:
             d["circles"] = circle_metrics(st, a, b)
+            prev = [s for s in st if s["t_apex"] < a]
+            w0 = prev[-1]["commanded_yaw_rate"] if prev else 0.0
+            shift = abs(seg[0]["commanded_yaw_rate"] - w0) / (2 * res["config"].get("yaw_accel", 2.0))
+            d["circles_of_shaped_command"] = circle_metrics(st, a, b + shift, shift, b)
         d["max_abs_heading_error_deg_after_25"] = math.degrees(max(
             (abs(heading_error(s)) for s in seg[25:]), default=0.0))
         segs.append(d)
@@ -698,10 +748,10 @@ def robot_limit(rates, v: float = 5.0, steering: str = "lean") -> list[dict]:
 SCENARIOS = ("straight", "circles", "circles_cw", "figure8", "speed_turn", "pushes")
 
 
-def _circles_text(summ: dict) -> str:
+def _circles_text(summ: dict, key: str = "circles") -> str:
     rows = []
     for seg in summ["segments"]:
-        for c in seg.get("circles", []):
+        for c in seg.get(key, []):
             rows.append(f"ψ̇ {c['commanded_yaw_rate']:+.1f}: {c['yaw_rate']:+.4f} rad/s "
                         f"({100 * (c['yaw_rate'] / c['commanded_yaw_rate'] - 1):+.2f} %), "
                         f"R {c['radius']:.2f} m ({100 * (c['radius'] / c['commanded_radius'] - 1):+.1f} %), "
@@ -737,7 +787,10 @@ def write_summary(path: str = os.path.join(RESULTS, "summary3d.md")):
                              f" ≤ {seg['max_abs_heading_error_deg_after_25']:.2f}°")
         c = _circles_text(summ)
         if c:
-            extra.append("circles: " + c)
+            extra.append("circles from the command's time: " + c)
+        c = _circles_text(summ, "circles_of_shaped_command")
+        if c:
+            extra.append("circles of the shaped command: " + c)
         if "figure8_closure_m" in summ:
             extra.append(f"figure-8 ends {summ['figure8_closure_m']:.2f} m from its start")
         for p in summ.get("pushes", []):

@@ -102,11 +102,21 @@ class Stride:
     t_liftoff: float      # from the start apex [s]
 
 
+def touchdown_time(foot_z, g: float) -> float:
+    """Flight time from the apex to touchdown: the root of the VBLA foot point's height above
+    the floor, foot_z(t), within the free-fall bound."""
+    from scipy.optimize import brentq
+
+    if foot_z(0.0) <= 0.0:
+        raise ValueError("no clearance: the VBLA foot point is below the floor at the apex")
+    t_hi = math.sqrt(2.0 * foot_z(0.0) / g) * (1 + 1e-9) + 1e-12
+    return brentq(foot_z, 0.0, t_hi, xtol=1e-14)
+
+
 def next_apex(p: TemplateParams, speed: float, height: float, floor: float = 0.0,
               rtol: float = 1e-11) -> Stride:
     """The template's apex-to-apex map from the apex (speed, height above the floor)."""
     from scipy.integrate import solve_ivp
-    from scipy.optimize import brentq
 
     g, mu, l0 = p.gravity, p.vbla_mu, p.leg_length
     z0 = floor + height
@@ -117,10 +127,7 @@ def next_apex(p: TemplateParams, speed: float, height: float, floor: float = 0.0
         ux, uz = vbla_direction(mu, g, speed, vz)
         return z0 - 0.5 * g * t * t + l0 * uz - floor
 
-    if foot_z(0.0) <= 0.0:
-        raise ValueError("no clearance: the VBLA foot point is below the floor at the apex")
-    t_hi = math.sqrt(2.0 * foot_z(0.0) / g) * (1 + 1e-9) + 1e-12
-    t_td = brentq(foot_z, 0.0, t_hi, xtol=1e-14)
+    t_td = touchdown_time(foot_z, g)
     vz_td = -g * t_td
     ux, uz = vbla_direction(mu, g, speed, vz_td)
     x_td, z_td = speed * t_td, z0 - 0.5 * g * t_td * t_td

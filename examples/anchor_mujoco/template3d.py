@@ -45,10 +45,10 @@ import math
 
 import numpy as np
 
-from template import TemplateParams, leg_force, regulated_gait
+from template import TemplateParams, leg_force, regulated_gait, touchdown_time
 
 __all__ = ["TemplateParams", "Stride3D", "vbla_direction3d", "next_apex3d", "steering_gain",
-           "HeadingController", "TurnGait", "STEERING_LAWS"]
+           "HeadingController", "TurnGait", "StrideReference", "STEERING_LAWS"]
 
 
 STEERING_LAWS = ("azimuth", "lean")
@@ -114,8 +114,36 @@ def next_apex3d(p: TemplateParams, apex, phi: float = 0.0, floor: float = 0.0,
     The same construction as ``template.next_apex`` (touchdown by a root of the foot height,
     DOP853 stance with liftoff and fall events, ballistic rise to the apex), in 3-D.
     """
+    return _stride3d(p, apex, phi, floor, rtol, steering)[0]
+
+
+class StrideReference:
+    """The template's stride from an apex, as a time function: the force-mode reference of a
+    robot resynced at its own measured apex (what the node's ``feedback: resync`` publishes).
+    ``at(τ)`` (τ = time since the apex) gives (in_stance, F, s, ṡ)."""
+
+    def __init__(self, p: TemplateParams, apex, phi: float = 0.0, floor: float = 0.0,
+                 steering: str = "azimuth"):
+        self.p = p
+        self.stride, self._sol, self._foot = _stride3d(p, apex, phi, floor, 1e-8, steering)
+
+    def at(self, tau: float) -> tuple[bool, float, float, float]:
+        st = self.stride
+        if not st.t_touchdown <= tau < st.t_liftoff:
+            return False, 0.0, 0.0, 0.0
+        X = self._sol.sol(tau - st.t_touchdown)
+        f = self._foot
+        d = (X[0] - f[0], X[1] - f[1], X[2] - f[2])
+        ell = math.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
+        s = self.p.leg_length - ell
+        sd = -((d[0] * X[3] + d[1] * X[4] + d[2] * X[5]) / ell)
+        return True, leg_force(self.p.stiffness, self.p.damping, self.p.amplitude, s, sd), s, sd
+
+
+def _stride3d(p: TemplateParams, apex, phi: float, floor: float, rtol: float, steering: str):
+    """next_apex3d's work; also returns the stance solution (dense, time from touchdown) and
+    the foot point."""
     from scipy.integrate import solve_ivp
-    from scipy.optimize import brentq
 
     g, mu, l0 = p.gravity, p.vbla_mu, p.leg_length
     x0, y0, z0, vx, vy = (float(v) for v in apex[:5])
@@ -127,10 +155,7 @@ def next_apex3d(p: TemplateParams, apex, phi: float = 0.0, floor: float = 0.0,
         _, _, uz = vbla_direction3d(mu, g, speed, 0.0, -g * t, phi, steering)
         return z0 - 0.5 * g * t * t + l0 * uz - floor
 
-    if foot_z(0.0) <= 0.0:
-        raise ValueError("no clearance: the VBLA foot point is below the floor at the apex")
-    t_hi = math.sqrt(2.0 * foot_z(0.0) / g) * (1 + 1e-9) + 1e-12
-    t_td = brentq(foot_z, 0.0, t_hi, xtol=1e-14)
+    t_td = touchdown_time(foot_z, g)
     vz_td = -g * t_td
     ux, uy, uz = vbla_direction3d(mu, g, vx, vy, vz_td, phi, steering)
     X0 = [x0 + vx * t_td, y0 + vy * t_td, z0 - 0.5 * g * t_td * t_td, vx, vy, vz_td]
@@ -173,7 +198,7 @@ def next_apex3d(p: TemplateParams, apex, phi: float = 0.0, floor: float = 0.0,
                     height=float(end[2] - floor), heading_change=float(dpsi),
                     period=t_td + t_c + t_up, contact_time=t_c, peak_force=f_peak,
                     t_touchdown=t_td, t_liftoff=t_td + t_c, foot=foot,
-                    friction_ratio=float(fr))
+                    friction_ratio=float(fr)), sol, foot
 
 
 def steering_gain(p: TemplateParams, speed: float, height: float, phi: float = 0.0,

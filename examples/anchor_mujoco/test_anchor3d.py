@@ -111,7 +111,7 @@ def test_steady_turn_and_steering_gain(gait5):
 def test_heading_controller():
     hc = HeadingController(k_p=0.5, k_i=0.05)
     hc.advance(0.0, 0.0)
-    assert hc.offset(1.0, 0.0, 0.0, -0.7) == 0.0        # on the line: no steering
+    assert hc.offset(1.0, 0.0, 0.0, -0.7, period=0.3) == 0.0   # on the line: no steering
     hc = HeadingController(k_p=0.5, k_i=0.0)
     hc.advance(0.0, 0.0)
     # Reference advanced 0.1 rad at 0.5 rad/s over 0.2 s; heading still 0: feed-forward plus
