@@ -294,7 +294,7 @@ class AnchorController:
                                  params.vbla_mu, params.gravity)
 
     def _placement_angle(self, vx: float, vz: float, params: StrideParams) -> float:
-        """World leg angle of the placement law for the CoM velocity (vx, vz): the VBLA, eq. (13)."""
+        """World leg angle of the placement law for the CoM velocity (vx, vz): VBLA, eq. (13)."""
         return vbla_angle(vx, vz, params.vbla_mu, params.gravity)
 
     def _plan_swing(self, s: RobotState, params: StrideParams):

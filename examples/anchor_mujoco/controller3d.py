@@ -185,7 +185,8 @@ class AnchorController3D:
             z_ref = _add((math.sin(th), ef), (math.cos(th), (0.0, 0.0, 1.0)))
             err = _cross(ez, z_ref)
             w = s.torso_angvel
-            want = (g.pitch_kp * err[0] - g.pitch_kd * w[0], g.pitch_kp * err[1] - g.pitch_kd * w[1])
+            want = (g.pitch_kp * err[0] - g.pitch_kd * w[0],
+                    g.pitch_kp * err[1] - g.pitch_kd * w[1])
             # The torso receives −(τ_r·ê_r + τ_p·ê_p): match its x and y components.
             a11, a12, a21, a22 = e_r[0], e_p[0], e_r[1], e_p[1]
             det = a11 * a22 - a12 * a21

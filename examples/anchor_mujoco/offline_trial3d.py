@@ -12,8 +12,8 @@ Python stand-in for what the node will do in 3-D (as ``offline_trial.py`` is for
   and the heading controller ``template3d.HeadingController`` sets the steering offset φ from the
   measured apex heading (feed-forward φ* of the steady turn, feedback through ∂Δψ/∂φ);
 * the template's stride from the robot's measured apex with the same δ and φ
-  (``template3d.next_apex3d``) is the per-stride comparison ("template" in the report), and a
-  free-running template under the same regulators gives the template's path (``--figure``).
+  (``template3d.next_apex3d``) is the per-stride comparison ("template" in the report, and the
+  template's points in ``--figure``).
 
 Scenarios (``--scenario``; or build one with ``--cmd-vel T:VX[:VY[:WZ]] ...``,
 ``--push T:IX[:IY] ...``): ``straight`` (300 strides at 5.46 m/s), ``circles`` (three circles at
@@ -151,7 +151,6 @@ class Trial3DConfig:
     gains: Gains = dataclasses.field(default_factory=Gains)
     gains3d: Gains3D = dataclasses.field(default_factory=Gains3D)
     trace: bool = False
-    template_path: bool = False
 
 
 def command_at(cmds, t, v0):
@@ -348,8 +347,6 @@ def run_trial3d(cfg: Trial3DConfig) -> dict:
                       for g in table.cache.values()},
                strides=strides, trace=trace if cfg.trace else None,
                qpos=qpos_trace if cfg.trace else None)
-    if cfg.template_path:
-        res["template_path"] = template_path(base, table, cmds, cfg, data.time)
     return res
 
 
@@ -373,39 +370,7 @@ def template_stride(base: TemplateParams, apex: dict) -> dict | None:
         return None
     return dict(apex_speed=st.speed, period=st.period, contact_time=st.contact_time,
                 peak_leg_force=st.peak_force, heading_change=st.heading_change,
-                friction_ratio=st.friction_ratio)
-
-
-def template_path(base, table, cmds, cfg, t_end) -> list:
-    """The free template under the same regulators and commands: its apexes (t, x, y, ψ)."""
-    v_c, dir_c, wz_c = command_at(cmds, 0.0, cfg.v0)
-    g0 = table.get(v_c, 0.0)
-    X = (0.0, 0.0, g0.apex_height, g0.speed, 0.0)
-    hc = HeadingController(k_p=cfg.heading_kp, k_i=cfg.heading_ki)
-    hc.advance(0.0, 0.0)
-    t, integ, psi_u, out = 0.0, 0.0, 0.0, [(0.0, 0.0, 0.0, 0.0)]
-    wz_c = 0.0
-    while t < t_end:
-        v_c, dir_c, wz_cmd = command_at(cmds, t, cfg.v0)
-        dw = cfg.yaw_accel * g0.period   # the same command shaping, per stride
-        wz_c = min(max(wz_cmd, wz_c - dw), wz_c + dw)
-        g = table.get(v_c, wz_c)
-        # The reference advances piecewise at the commanded rate (as the robot's per tick).
-        seg = [c[0] for c in cmds if hc.t_ref < c[0] <= t]
-        for ts in seg:
-            hc.advance(ts - 1e-12, command_at(cmds, ts - 1e-9, cfg.v0)[2])
-        d, integ = delta_for_stride(math.hypot(X[3], X[4]), X[2], v_c,
-                                    g.as_speed_gait(base.alpha), integ, cfg.k_i)
-        phi = hc.offset(t, psi_u, wz_c, g.steering_gain, phi_ff=g.phi, direction=dir_c)
-        try:
-            st = next_apex3d(base.with_amplitude(d), X, phi, steering=cfg.steering)
-        except ValueError:
-            break
-        X = st.state[:5]
-        psi_u += st.heading_change
-        t += st.period
-        out.append((t, X[0], X[1], psi_u))
-    return out
+                friction_ratio=st.friction_ratio, x=st.state[0], y=st.state[1])
 
 
 # ---------------------------------------------------------------------------------------------
@@ -496,7 +461,8 @@ def summarise(name: str, res: dict) -> dict:
             d["circles"] = circle_metrics(st, a, b)
             prev = [s for s in st if s["t_apex"] < a]
             w0 = prev[-1]["commanded_yaw_rate"] if prev else 0.0
-            shift = abs(seg[0]["commanded_yaw_rate"] - w0) / (2 * res["config"].get("yaw_accel", 2.0))
+            accel = res["config"].get("yaw_accel", 2.0)
+            shift = abs(seg[0]["commanded_yaw_rate"] - w0) / (2 * accel)
             d["circles_of_shaped_command"] = circle_metrics(st, a, b + shift, shift, b)
         d["max_abs_heading_error_deg_after_25"] = math.degrees(max(
             (abs(heading_error(s)) for s in seg[25:]), default=0.0))
@@ -568,9 +534,13 @@ def figure(path: str, res: dict, title: str = ""):
     fig, ax = plt.subplots(1, 2, figsize=(12, 5.2))
     ax[0].plot([0] + [s["x"] for s in st], [0] + [s["y"] for s in st], ".-", ms=2, lw=0.8,
                label="robot (measured apexes)")
-    if res.get("template_path"):
-        tp = np.array(res["template_path"])
-        ax[0].plot(tp[:, 1], tp[:, 2], "-", lw=0.8, label="template (free run)")
+    # The template's stride from each measured robot apex (resynced, with the robot's δ, φ).
+    tm = [(s["template"]["x"], s["template"]["y"]) for s in st
+          if s.get("template") and "x" in s["template"]]
+    if tm:
+        tm = np.array(tm)
+        ax[0].plot(tm[:, 0], tm[:, 1], "x", ms=3, color="tab:orange",
+                   label="template's next apex from each robot apex")
     # Commanded path: the reference heading integrated at the commanded speed.
     t_prev, x, y, pts = 0.0, 0.0, 0.0, [(0.0, 0.0)]
     for s in st:
@@ -589,8 +559,12 @@ def figure(path: str, res: dict, title: str = ""):
     t = [s["t_apex"] for s in st]
     ax[1].plot(t, [s["heading"] for s in st], ".-", ms=2, label="robot heading (apex)")
     ax[1].plot(t, [s["heading_ref"] for s in st], "k:", label="reference heading")
-    if res.get("template_path"):
-        ax[1].plot(tp[:, 0], tp[:, 3], "-", lw=0.8, label="template heading")
+    th = [(s["t_apex"], prev["heading"] + s["template"]["heading_change"])
+          for prev, s in zip(st, st[1:]) if s.get("template")]
+    if th:
+        th = np.array(th)
+        ax[1].plot(th[:, 0], th[:, 1], "x", ms=3, color="tab:orange",
+                   label="template (stride from the robot's last apex)")
     ax[1].set_xlabel("t [s]")
     ax[1].set_ylabel("heading ψ [rad]")
     ax2 = ax[1].twinx()
@@ -607,7 +581,7 @@ def animation(path: str, cfg: Trial3DConfig, t_from: float = 3.0, t_to: float = 
     """A short animation of the robot from t_from to t_to: MuJoCo's offscreen renderer where it
     works here (MUJOCO_GL=egl; osmesa is tried too), otherwise a stick figure drawn from the
     trace with matplotlib's 'pillow' writer. Returns which of the two it made."""
-    cfg = dataclasses.replace(cfg, sim_seconds=t_to, trace=True, template_path=False)
+    cfg = dataclasses.replace(cfg, sim_seconds=t_to, trace=True)
     res = run_trial3d(cfg)
     every = max(int(round(1.0 / fps / 0.005)), 1)
     keep = [i for i, r in enumerate(res["trace"]) if r[0] >= t_from][::every]
@@ -843,8 +817,7 @@ def full_summary(name: str, res: dict) -> dict:
 
 
 def run_named(name: str, control: str = "impedance", steering: str = "lean") -> dict:
-    cfg = dataclasses.replace(scenario(name), control=control, steering=steering,
-                              template_path=True)
+    cfg = dataclasses.replace(scenario(name), control=control, steering=steering)
     res = run_trial3d(cfg)
     res["summary"] = full_summary(name + ("_force" if control == "force" else ""), res)
     return res
@@ -875,7 +848,7 @@ def main(argv=None):
         base = TemplateParams(energy_regulation=30.0)
         tl = template_limit(base, a.steering)
         print("template:", json.dumps(tl))
-        rl = robot_limit([0.7, 0.9, 1.1, 1.3, 1.5], steering=a.steering)
+        rl = robot_limit([0.6, 0.7, 0.75, 0.8, 0.85, 0.9], steering=a.steering)
         out = dict(template=tl, robot=rl)
         with open(a.json or os.path.join(RESULTS, "limit3d.json"), "w") as f:
             json.dump(out, f, indent=1)
@@ -898,8 +871,7 @@ def main(argv=None):
     else:
         cfg = Trial3DConfig(sim_seconds=a.sim_seconds, v0=a.v0, cmd_vel=parse_cmd(a.cmd_vel),
                             pushes=parse_push(a.push))
-    cfg = dataclasses.replace(cfg, control=a.control, steering=a.steering,
-                              template_path=bool(a.figure))
+    cfg = dataclasses.replace(cfg, control=a.control, steering=a.steering)
     res = run_trial3d(cfg)
     summ = summarise(a.scenario or "custom", res)
     if cfg.pushes:

@@ -17,19 +17,23 @@ in one of two ways (``steering``):
   turns the foot to the left of the velocity); the leg keeps its sagittal VBLA angle and leans
   sideways, as a runner leans into a turn.
 
-Their difference matters for turning (NOTES.md, "3-D"): rotating about ẑ also shortens the foot's
-reach along the velocity, i.e. steepens the sagittal angle of attack, so a turning stride gains
-speed and loses height; held at constant speed, the template's steady 0.5 rad/s turn at 5 m/s
-runs with a 16 ms flight (δ 0.069) with ``azimuth`` against 97 ms (δ 0.098) with ``lean``. With φ = 0 the leg lies in the vertical plane through the velocity and every stride
-stays in that plane: the planar template along the current heading (pinned against
-``template.next_apex`` to 1e-9 in ``test_anchor3d.py``). With φ ≠ 0 the foot lands off that plane
-and the stance force turns the velocity: the heading change per stride Δψ(φ, v) is the
-**steering map** (``steering_gain``; ``TurnGait`` solves the steady turn). A foot placed to the left of the velocity
-pushes the body to the right, so Δψ/φ < 0.
+Their difference matters for turning (NOTES.md, "The 3-D monopod"): rotating about ẑ also
+shortens the foot's reach along the velocity, i.e. steepens the sagittal angle of attack, so a
+turning stride gains speed and loses height; held at constant speed, the template's steady
+0.5 rad/s turn at 5 m/s runs with a 16 ms flight (δ 0.069) with ``azimuth`` against 97 ms
+(δ 0.098) with ``lean``.
+
+With φ = 0 the leg lies in the vertical plane through the velocity and every stride stays in that
+plane: the planar template along the current heading (pinned against ``template.next_apex`` to
+1e-9 in ``test_anchor3d.py``). With φ ≠ 0 the foot lands off that plane and the stance force
+turns the velocity: the heading change per stride Δψ(φ, v) is the **steering map**
+(``steering_gain``; ``TurnGait`` solves the steady turn). A foot placed to the left of the
+velocity pushes the body to the right, so Δψ/φ < 0.
 
 The force law, the parameters and the 2-D VBLA come from ``template.py`` (imported, one model);
-events are exact as there: touchdown when the VBLA foot point reaches the floor while descending
-(root-found), liftoff s = 0 with ṡ < 0 and the fall guard (DOP853 events), apex ż = 0 (closed form).
+events are exact as there: touchdown when the VBLA foot point reaches the floor while
+descending (root-found), liftoff s = 0 with ṡ < 0 and the fall guard (DOP853 events), apex ż = 0
+(closed form).
 State: position (x, y, z) and velocity (ẋ, ẏ, ż), world frame, z up, SI units; the heading ψ is
 the direction of the horizontal velocity, atan2(ẏ, ẋ).
 
