@@ -695,8 +695,9 @@ def template_limit(base: TemplateParams, steering: str, v: float = 5.0, step: fl
 
 
 def robot_limit(rates, v: float = 5.0, steering: str = "lean") -> list[dict]:
-    """For each ψ̇: does the robot keep it for a full circle (no fall, the circle's mean yaw
-    rate within 2 % of the command)? Entry 3 s straight, then 25 strides and one circle."""
+    """For each ψ̇: does the robot keep it for a full circle (no fall, the mean yaw rate of the
+    shaped command's first circle within 2 % of the command)? Entry 3 s straight, one circle
+    and a third."""
     out = []
     for wz in rates:
         circle_t = 2 * math.pi / wz
@@ -707,7 +708,8 @@ def robot_limit(rates, v: float = 5.0, steering: str = "lean") -> list[dict]:
         except ValueError as e:
             out.append(dict(yaw_rate=wz, kept=False, reason=str(e)))
             continue
-        circles = circle_metrics(res["strides"], 3.0, math.inf)
+        # The circle of the shaped command (the ramp's lag is the shaping's, not the robot's).
+        circles = circle_metrics(res["strides"], 3.0, math.inf, wz / (2 * cfg.yaw_accel))
         ok = (not res["fell"]) and bool(circles) and \
             abs(circles[0]["yaw_rate"] / wz - 1) <= 0.02
         out.append(dict(yaw_rate=wz, kept=ok, fell=res["fell"], fall_reason=res["fall_reason"],
@@ -848,7 +850,7 @@ def main(argv=None):
         base = TemplateParams(energy_regulation=30.0)
         tl = template_limit(base, a.steering)
         print("template:", json.dumps(tl))
-        rl = robot_limit([0.6, 0.7, 0.75, 0.8, 0.85, 0.9], steering=a.steering)
+        rl = robot_limit([0.6, 0.7, 0.8, 0.85, 0.9], steering=a.steering)
         out = dict(template=tl, robot=rl)
         with open(a.json or os.path.join(RESULTS, "limit3d.json"), "w") as f:
             json.dump(out, f, indent=1)
