@@ -113,11 +113,31 @@ def touchdown_time(foot_z, g: float) -> float:
     return brentq(foot_z, 0.0, t_hi, xtol=1e-14)
 
 
+def integrate_stance(rhs, X0, rtol: float, compression, fall_margin):
+    """The stance from touchdown, DOP853 with dense output, to liftoff (the compression s(X)
+    crossing 0 downwards); a ValueError if the CoM drops to the fall margin (fall_margin(X) ≤ 0)
+    first, or no liftoff comes within 3 s. Returns (solution, contact time, liftoff state)."""
+    from scipy.integrate import solve_ivp
+
+    def liftoff(_t, X):
+        return compression(X)
+    liftoff.terminal, liftoff.direction = True, -1
+
+    def fell(_t, X):
+        return fall_margin(X)
+    fell.terminal, fell.direction = True, -1
+
+    # Start a hair after touchdown (s = 0 exactly there would trigger the liftoff event).
+    sol = solve_ivp(rhs, (0.0, 3.0), X0, method="DOP853", rtol=rtol, atol=1e-12,
+                    events=(liftoff, fell), dense_output=True, first_step=1e-6)
+    if sol.t_events[1].size or not sol.t_events[0].size:
+        raise ValueError("template fell in stance")
+    return sol, float(sol.t_events[0][0]), sol.y_events[0][0]
+
+
 def next_apex(p: TemplateParams, speed: float, height: float, floor: float = 0.0,
               rtol: float = 1e-11) -> Stride:
     """The template's apex-to-apex map from the apex (speed, height above the floor)."""
-    from scipy.integrate import solve_ivp
-
     g, mu, l0 = p.gravity, p.vbla_mu, p.leg_length
     z0 = floor + height
 
@@ -135,22 +155,10 @@ def next_apex(p: TemplateParams, speed: float, height: float, floor: float = 0.0
 
     rhs = _stance_rhs(p, foot)
 
-    def liftoff(_t, X):
-        return l0 - math.hypot(X[0] - foot[0], X[2] - foot[1])  # s
-    liftoff.terminal, liftoff.direction = True, -1
-
-    def fell(_t, X):
-        return X[2] - foot[1] - 0.05 * l0
-    fell.terminal, fell.direction = True, -1
-
     X0 = [x_td, speed, z_td, vz_td]
-    # Start a hair after touchdown (s = 0 exactly there would trigger the liftoff event).
-    sol = solve_ivp(rhs, (0.0, 3.0), X0, method="DOP853", rtol=rtol, atol=1e-12,
-                    events=(liftoff, fell), dense_output=True, first_step=1e-6)
-    if sol.t_events[1].size or not sol.t_events[0].size:
-        raise ValueError("template fell in stance")
-    t_c = float(sol.t_events[0][0])
-    Xlo = sol.y_events[0][0]
+    sol, t_c, Xlo = integrate_stance(
+        rhs, X0, rtol, lambda X: l0 - math.hypot(X[0] - foot[0], X[2] - foot[1]),
+        lambda X: X[2] - foot[1] - 0.05 * l0)
     # Peak force: sample the dense output finely, refine with a parabola.
     ts = np.linspace(0.0, t_c, 401)
     fs = []

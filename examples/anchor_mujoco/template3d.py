@@ -49,7 +49,8 @@ import math
 
 import numpy as np
 
-from template import TemplateParams, leg_force, regulated_gait, touchdown_time
+from template import (TemplateParams, integrate_stance, leg_force, regulated_gait,
+                      touchdown_time)
 
 __all__ = ["TemplateParams", "Stride3D", "vbla_direction3d", "next_apex3d", "steering_gain",
            "HeadingController", "TurnGait", "StrideReference", "STEERING_LAWS"]
@@ -147,8 +148,6 @@ class StrideReference:
 def _stride3d(p: TemplateParams, apex, phi: float, floor: float, rtol: float, steering: str):
     """next_apex3d's work; also returns the stance solution (dense, time from touchdown) and
     the foot point."""
-    from scipy.integrate import solve_ivp
-
     g, mu, l0 = p.gravity, p.vbla_mu, p.leg_length
     x0, y0, z0, vx, vy = (float(v) for v in apex[:5])
     speed = math.hypot(vx, vy)
@@ -166,21 +165,10 @@ def _stride3d(p: TemplateParams, apex, phi: float, floor: float, rtol: float, st
     foot = (X0[0] + l0 * ux, X0[1] + l0 * uy, X0[2] + l0 * uz)
     rhs = _stance_rhs(p, foot)
 
-    def liftoff(_t, X):
-        return l0 - math.sqrt((X[0] - foot[0]) ** 2 + (X[1] - foot[1]) ** 2
-                              + (X[2] - foot[2]) ** 2)
-    liftoff.terminal, liftoff.direction = True, -1
-
-    def fell(_t, X):
-        return X[2] - foot[2] - 0.05 * l0
-    fell.terminal, fell.direction = True, -1
-
-    sol = solve_ivp(rhs, (0.0, 3.0), X0, method="DOP853", rtol=rtol, atol=1e-12,
-                    events=(liftoff, fell), dense_output=True, first_step=1e-6)
-    if sol.t_events[1].size or not sol.t_events[0].size:
-        raise ValueError("template fell in stance")
-    t_c = float(sol.t_events[0][0])
-    Xlo = sol.y_events[0][0]
+    sol, t_c, Xlo = integrate_stance(
+        rhs, X0, rtol, lambda X: l0 - math.sqrt((X[0] - foot[0]) ** 2 + (X[1] - foot[1]) ** 2
+                                                + (X[2] - foot[2]) ** 2),
+        lambda X: X[2] - foot[2] - 0.05 * l0)
     fs, ratios = [], []
     for t in np.linspace(0.0, t_c, 401):
         X = sol.sol(t)
