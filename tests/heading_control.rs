@@ -1,8 +1,6 @@
 //! The stride-to-stride heading controller on the 3-D simulator: it holds a straight line (the
 //! neutral heading does not drift), recovers the held heading after a lateral push, follows a
-//! commanded yaw rate on a circle and closes a figure-8. The turns are at 0.3 rad/s at 5.0 m/s
-//! (radius 16.7 m): the turning gait at 5.0 m/s is stable only up to ψ̇ ≈ 0.34 rad/s
-//! (`tests/steering_map.rs`), so the 0.5 rad/s (radius 10 m) is beyond the template.
+//! commanded yaw rate of 0.5 rad/s at 5.0 m/s (radius 10 m) on a circle and closes a figure-8.
 
 use quartic_gait::analysis::spatial::{FRICTION_COEFFICIENT, HeadingController};
 use quartic_gait::integrate::Tolerance;
@@ -127,13 +125,13 @@ fn recovers_the_held_heading_after_a_lateral_push() {
     for k in 25..=40 {
         assert!(err(k) < 5.0, "stride {k}: {}°", err(k));
     }
-    // Deadbeat: back within 0.1° two strides after the push.
-    assert!(err(12) < 0.1, "{}", err(12));
+    // The default gain 0.7 leaves 0.3 of the error per stride: below 0.1° four strides on.
+    assert!(err(14) < 0.1, "{}", err(14));
 }
 
 #[test]
 fn follows_a_yaw_rate_on_a_circle() {
-    let (v, w) = (5.0, 0.3);
+    let (v, w) = (5.0, 0.5);
     let (steps, ctl) = run(v, 0.0, 200, |k, t, ctl, _| {
         if k == 0 {
             ctl.command(w, t).unwrap();
@@ -163,7 +161,7 @@ fn follows_a_yaw_rate_on_a_circle() {
 
 #[test]
 fn a_figure_8_ends_near_its_start() {
-    let (v, w) = (5.0, 0.3);
+    let (v, w) = (5.0, 0.5);
     let half = std::f64::consts::TAU / w;
     let mut switched = false;
     let (steps, ctl) = run(v, 0.0, 300, |k, t, ctl, _| {
