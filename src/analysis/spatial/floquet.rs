@@ -18,10 +18,11 @@
 //! invariance: nothing depends on it). Under both leg-placement laws the stride is symmetric
 //! under the mirror y → −y, so at heading 0 the Jacobian is block-diagonal and its multipliers
 //! are the sagittal pair and the lateral pair. Under VBLA the lateral block is
-//! [[1, 0], [T, 1]]: the heading multiplier is exactly 1 (rotation symmetry: a turned stride is
-//! the same stride) and so is the lateral-position one (translation symmetry), a Jordan block
-//! (the lateral offset grows by ẏ·T per stride). Under a fixed leg placement
-//! ([`LegPlacement::FixedAttack`]) the rotation symmetry is broken: ∂ẏ'/∂ẏ is no longer 1.
+//! [[1, 0], [L/v, 1]]: the heading multiplier is exactly 1 (rotation symmetry: a turned stride is
+//! the same stride) and so is the lateral-position one (translation symmetry), a Jordan block (a
+//! lateral velocity ẏ carries the path aside by L·ẏ/v per stride, L the stride length). Under a
+//! fixed leg placement ([`LegPlacement::FixedAttack`]) the rotation symmetry is broken: ∂ẏ'/∂ẏ is
+//! no longer 1.
 //!
 //! φ perturbs the leg's azimuth about ẑ: for [`LegPlacement::Vbla`] it is the steering offset,
 //! for [`LegPlacement::FixedAttack`] its azimuth ([`placement_jacobian`]).
