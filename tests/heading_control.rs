@@ -2,6 +2,7 @@
 //! neutral heading does not drift), recovers the held heading after a lateral push, follows a
 //! commanded yaw rate of 0.5 rad/s at 5.0 m/s (radius 10 m) on a circle and closes a figure-8.
 
+use quartic_gait::analysis::spatial::heading::DEFAULT_GAIN;
 use quartic_gait::analysis::spatial::{FRICTION_COEFFICIENT, HeadingController};
 use quartic_gait::integrate::Tolerance;
 use quartic_gait::math::Vec3;
@@ -26,10 +27,14 @@ fn run(
     speed: f64,
     psi0: f64,
     strides: usize,
+    gain: f64,
     mut before: impl FnMut(usize, f64, &mut HeadingController, &mut SpatialSim),
 ) -> (Vec<Step>, HeadingController) {
     let m = RunningParams::marathon();
-    let mut ctl = HeadingController::new(&m, speed, FRICTION_COEFFICIENT, psi0, 0.0).unwrap();
+    let mut ctl = HeadingController::new(&m, speed, FRICTION_COEFFICIENT, psi0, 0.0)
+        .unwrap()
+        .with_gain(gain)
+        .unwrap();
     let g0 = quartic_gait::analysis::spatial::turning_gait(&m, speed, 0.0, None).unwrap();
     let params = m.with_amplitude(g0.amplitude).unwrap();
     let mut sim = SpatialSim::at_apex(
@@ -94,7 +99,7 @@ fn fit_circle(points: &[Vec3]) -> (f64, f64, f64) {
 #[test]
 fn holds_a_straight_line_for_100_strides() {
     let psi0 = 0.3;
-    let (steps, ctl) = run(5.46, psi0, 100, |_, _, _, _| {});
+    let (steps, ctl) = run(5.46, psi0, 100, DEFAULT_GAIN, |_, _, _, _| {});
     let worst = steps
         .iter()
         .map(|s| (s.psi - psi0).abs())
@@ -108,7 +113,7 @@ fn holds_a_straight_line_for_100_strides() {
 fn recovers_the_held_heading_after_a_lateral_push() {
     let m = RunningParams::marathon();
     let kick = 15.0 / m.mass; // 15 N·s on 55.17 kg
-    let (steps, _) = run(5.46, 0.0, 40, |k, _, _, sim| {
+    let (steps, _) = run(5.46, 0.0, 40, DEFAULT_GAIN, |k, _, _, sim| {
         if k == 10 {
             sim.push(Vec3::new(0.0, kick, 0.0)).unwrap();
         }
@@ -132,7 +137,7 @@ fn recovers_the_held_heading_after_a_lateral_push() {
 #[test]
 fn follows_a_yaw_rate_on_a_circle() {
     let (v, w) = (5.0, 0.5);
-    let (steps, ctl) = run(v, 0.0, 200, |k, t, ctl, _| {
+    let (steps, ctl) = run(v, 0.0, 200, DEFAULT_GAIN, |k, t, ctl, _| {
         if k == 0 {
             ctl.command(w, t).unwrap();
         }
@@ -160,11 +165,26 @@ fn follows_a_yaw_rate_on_a_circle() {
 }
 
 #[test]
+fn the_deadbeat_gain_diverges_on_the_10_m_circle() {
+    // g = 1 feeds each stride's heading error back into φ at once; near the limit of the stable
+    // turns that couples with the sagittal period-2 mode and the apex falls below the foot
+    // clearance (NeverTouchesDown, after about 15 s): why the default gain is 0.7.
+    let r = std::panic::catch_unwind(|| {
+        run(5.0, 0.0, 200, 1.0, |k, t, ctl, _| {
+            if k == 0 {
+                ctl.command(0.5, t).unwrap();
+            }
+        })
+    });
+    assert!(r.is_err(), "the deadbeat gain held the 10 m circle");
+}
+
+#[test]
 fn a_figure_8_ends_near_its_start() {
     let (v, w) = (5.0, 0.5);
     let half = std::f64::consts::TAU / w;
     let mut switched = false;
-    let (steps, ctl) = run(v, 0.0, 300, |k, t, ctl, _| {
+    let (steps, ctl) = run(v, 0.0, 300, DEFAULT_GAIN, |k, t, ctl, _| {
         if k == 0 {
             ctl.command(w, t).unwrap();
         } else if !switched && t >= half {
