@@ -18,7 +18,9 @@ use quartic_gait::bag::gait::{GaitBagSpec, record};
 use quartic_gait::bag::{BagError, BagOptions};
 use quartic_gait::integrate::Tolerance;
 use quartic_gait::model::running::RunningParams;
-use quartic_gait::sim::{EventKind, Phase, RunningSim};
+use quartic_gait::math::Vec3;
+use quartic_gait::model::running::spatial::LegPlacement;
+use quartic_gait::sim::{EventKind, Phase, SpatialSim};
 use serde_json::{Value, json};
 
 fn scratch(name: &str) -> PathBuf {
@@ -32,11 +34,21 @@ fn finite_or_zero(v: f64) -> f64 {
     if v.is_finite() { v } else { 0.0 }
 }
 
-/// The library's own trajectory: the limit-cycle apex at t = 0, advanced to t_k = k / rate.
+/// The library's own trajectory: the 3-D template the node runs, unsteered, from the
+/// limit-cycle apex at t = 0, advanced to t_k = k / rate; in the planar layout of the checker
+/// (x, ẋ, z, ż; it checks y = 0 itself).
 fn reference(params: RunningParams, strides: usize, rate_hz: f64) -> Value {
     let lc = fixed_point(params, None).expect("limit cycle");
     let (speed, height) = (lc.fixed_point[1], lc.apex_height);
-    let mut sim = RunningSim::at_apex(params, 0.0, speed, height, Tolerance::DEFAULT).expect("sim");
+    let mut sim = SpatialSim::at_apex(
+        params,
+        LegPlacement::VBLA,
+        0.0,
+        Vec3::new(0.0, 0.0, height),
+        Vec3::new(speed, 0.0, 0.0),
+        Tolerance::DEFAULT,
+    )
+    .expect("sim");
     let mut ticks = Vec::new();
     let mut events = Vec::new();
     let mut apexes = 0;
@@ -59,11 +71,11 @@ fn reference(params: RunningParams, strides: usize, rate_hz: f64) -> Value {
                 kind,
                 e.stride,
                 e.x[0],
-                e.x[1],
-                e.x[2],
                 e.x[3],
+                e.x[2],
+                e.x[5],
                 e.foot.x,
-                e.foot.y,
+                e.foot.z,
                 e.touchdown_angle
             ]));
             if e.kind == EventKind::Apex {
@@ -76,16 +88,16 @@ fn reference(params: RunningParams, strides: usize, rate_hz: f64) -> Value {
             s.stride,
             if s.phase == Phase::Stance { 1 } else { 0 },
             s.x[0],
-            s.x[1],
-            s.x[2],
             s.x[3],
+            s.x[2],
+            s.x[5],
             s.foot.x,
-            s.foot.y,
+            s.foot.z,
             s.leg_length,
             s.compression,
             s.compression_rate,
             s.force.x,
-            s.force.y,
+            s.force.z,
             s.stiffness,
             s.damping,
             s.rest_length,

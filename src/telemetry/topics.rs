@@ -161,13 +161,13 @@ pub const TF: TopicSpec<TFMessage> = TopicSpec::new(
     Rate::EveryTick,
     "if `publish_tf`: `world_frame` → `com`",
 );
-/// Target forward speed (`linear.x`).
+/// The commanded velocity in the template's base frame and its yaw rate.
 pub const CMD_VEL: TopicSpec<Twist> = TopicSpec::new(
     "cmd_vel",
     Direction::Subscribe,
     Qos::reliable(10),
     Rate::External,
-    "`linear.x` (m/s): speed regulation by δ",
+    "base frame: speed ‖(`linear.x`, `linear.y`)‖ by δ, `angular.z` the yaw rate",
 );
 /// Quartic amplitude δ.
 pub const CMD_AMPLITUDE: TopicSpec<Float64> = TopicSpec::new(

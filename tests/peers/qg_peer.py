@@ -219,6 +219,12 @@ class GaitState(IdlStruct, typename=dds("quartic_gait", "GaitState")):
     commanded_speed: t.float64
     last_apex_speed: t.float64
     robot_amplitude: t.float64
+    heading: t.float64
+    yaw_rate: t.float64
+    side_slip: t.float64
+    steering_offset: t.float64
+    robot_steering_offset: t.float64
+    leg_direction: Vector3
 
 
 @dataclass
@@ -232,6 +238,8 @@ class GaitEvent(IdlStruct, typename=dds("quartic_gait", "GaitEvent")):
     touchdown_angle: t.float64
     position_correction: Vector3
     velocity_correction: Vector3
+    heading: t.float64
+    steering_offset: t.float64
 
 
 TOUCHDOWN, LIFTOFF, APEX, FALL, RESYNC = 0, 1, 2, 3, 4
