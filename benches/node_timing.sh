@@ -25,7 +25,7 @@ node="${QG_NODE_BIN:-$root/target/release/quartic_gait_node}"
 "$node" ${QG_NODE_ARGS:-} > "$out/node.log" 2>&1 &
 node_pid=$!
 trap 'kill -INT $node_pid 2>/dev/null || true' EXIT
-PYTHONPATH="$root/tests/peers" timeout $((secs + 60)) "$py" "$root/tests/peers/node_bench_peer.py" "$secs" > "$out/peer.json" &
+PYTHONPATH="$root/tests/peers:$root/tests/peers/ros" timeout $((secs + 60)) "$py" "$root/tests/peers/node_bench_peer.py" "$secs" > "$out/peer.json" &
 peer_pid=$!
 # Let discovery settle, then measure node CPU and the reference loop over the same window.
 sleep 3

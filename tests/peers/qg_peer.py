@@ -47,6 +47,12 @@ from cyclonedds.sub import DataReader  # noqa: E402
 from cyclonedds.topic import Topic  # noqa: E402
 from cyclonedds.util import duration  # noqa: E402
 
+# Waits and checks on the node's stamps and counters, shared with the rclpy peers
+# (tests/peers/ros/node_checks.py, on PYTHONPATH).
+from node_checks import (WAIT, assert_contiguous, assert_diagnostics_at_1hz,  # noqa: E402,F401
+                         assert_diagnostics_healthy, header_ns, wait_until)
+from node_checks import diagnostics_values as diag_values  # noqa: E402,F401
+
 # The default model (RunningParams::marathon) and node parameters.
 MASS, LEG, STIFFNESS, EPSILON, DELTA, MU, GRAVITY = 55.17, 1.0, 9824.0, 5.0, 0.1219, 0.493, 9.81
 OMEGA = math.sqrt(STIFFNESS / MASS)
@@ -355,9 +361,9 @@ def qos_reliable(depth: int = 10, transient_local: bool = False) -> Qos:
 
 # Topics the node publishes: name → (type, QoS of our reader).
 PUBLISHED = {
-    "leg_force": (WrenchStamped, lambda: qos_reliable(2000)),
-    "com_odom": (Odometry, lambda: qos_reliable(2000)),
-    "gait_state": (GaitState, lambda: qos_reliable(2000)),
+    "leg_force": (WrenchStamped, lambda: qos_reliable(20000)),
+    "com_odom": (Odometry, lambda: qos_reliable(20000)),
+    "gait_state": (GaitState, lambda: qos_reliable(20000)),
     "gait_events": (GaitEvent, lambda: qos_reliable(1000, transient_local=True)),
     "diagnostics": (DiagnosticArray, lambda: qos_reliable(10)),
 }
@@ -397,17 +403,6 @@ def take_all(reader: DataReader, n: int = 10000) -> list:
         out.extend(got)
 
 
-def wait_until(pred, timeout: float, step: float = 0.05, what: str = "condition"):
-    """Polls `pred` until it returns a truthy value or `timeout` seconds pass (bounded)."""
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        v = pred()
-        if v:
-            return v
-        time.sleep(step)
-    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
-
-
 def resend_until(send, poll, timeout: float = 10.0, every: float = 1.0, what: str = "reply"):
     """Calls `send()`, then polls `poll()` until it returns a truthy value; sends again every
     `every` seconds, all bounded by `timeout`. For service requests: a peer's own endpoint
@@ -443,10 +438,6 @@ def stamp_s(h: Header) -> float:
 
 def stamp_ns(h: Header) -> int:
     return h.stamp.sec * 1_000_000_000 + h.stamp.nanosec
-
-
-def diag_values(d: DiagnosticArray) -> dict[str, str]:
-    return {kv.key: kv.value for s in d.status for kv in s.values}
 
 
 def node_binary() -> str:

@@ -26,6 +26,10 @@ from pathlib import Path
 
 # The node's name: the one place is node_name.py (shared with the Cyclone peer test).
 from node_name import NAMESPACE, NODE_NAME, fqn, logger_name  # noqa: E402,F401
+# Waits and checks on the node's stamps and counters, shared with the Cyclone peers.
+from node_checks import (WAIT, assert_contiguous, assert_diagnostics_at_1hz,  # noqa: E402,F401
+                         assert_diagnostics_healthy, header_ns, wait_until)
+from node_checks import diagnostics_values as diag_values  # noqa: E402,F401
 
 ROOT = Path(__file__).resolve().parents[3]
 DOMAIN = int(os.environ.get("QG_ROS_DOMAIN_ID", "78"))
@@ -82,16 +86,14 @@ def stamp_ns(stamp) -> int:
     return stamp.sec * 1_000_000_000 + stamp.nanosec
 
 
-def wait_until(pred, timeout: float, step: float = 0.02, what: str = "condition"):
-    """Polls `pred` until it returns a truthy value or `timeout` seconds pass (bounded)."""
-    end = time.monotonic() + timeout
-    while True:
-        v = pred()
-        if v:
-            return v
-        if time.monotonic() >= end:
-            raise AssertionError(f"timed out after {timeout} s waiting for {what}")
-        time.sleep(step)
+def wait_count(collector, n: int, timeout: float = WAIT, what: str = "samples"):
+    """Waits until `collector` holds at least `n` messages (bounded); returns the count."""
+    return wait_until(lambda: collector.count() >= n and collector.count(), timeout, what=f"{n} {what}")
+
+
+def tick_stamps(msgs) -> list[int]:
+    """The header stamps (ns) of stamped messages."""
+    return [header_ns(m) for m in msgs]
 
 
 # ---- the rclpy peer ----
@@ -118,12 +120,6 @@ class Collector:
     def count(self) -> int:
         with self._lock:
             return len(self._msgs)
-
-    def collect(self, seconds: float) -> list:
-        """Everything received during the next `seconds` (after dropping what came before)."""
-        self.take()
-        time.sleep(seconds)
-        return self.take()
 
 
 class Peer:
@@ -159,23 +155,38 @@ class Peer:
     def publisher(self, typ, topic: str, qos: QoSProfile | None = None):
         return self.node.create_publisher(typ, topic, qos or reliable())
 
-    def call(self, srv_type, service: str, request, timeout: float = 10.0):
-        """One service call as `ros2 service call` / `ros2 param` make it; bounded."""
+    def call(self, srv_type, service: str, request, timeout: float = WAIT, resend: float = 3.0):
+        """One service call as `ros2 service call` / `ros2 param` make it; bounded.
+
+        Until a client has had its first reply the request is sent again every `resend` seconds:
+        `wait_for_service` sees the peer's own matches only, and a reply the node writes before
+        its reply writer has matched our reader is lost (the service race of any DDS client;
+        under load discovery takes longer). rclpy pairs each reply with its request by sequence
+        number, so a late reply to an earlier send is dropped, never taken for this one. After
+        the first reply the reply path is matched and a request is sent once."""
         client = self._client(srv_type, service)
         if not client.wait_for_service(timeout_sec=timeout):
             raise AssertionError(f"service {service} not available within {timeout} s")
-        done = threading.Event()
-        future = client.call_async(request)
-        future.add_done_callback(lambda _f: done.set())
-        if not done.wait(timeout):
+        warm = self._answered.get(id(client), False)
+        end = time.monotonic() + timeout
+        while True:
+            done = threading.Event()
+            future = client.call_async(request)
+            future.add_done_callback(lambda _f: done.set())
+            left = end - time.monotonic()
+            if done.wait(left if warm else min(resend, left)):
+                self._answered[id(client)] = True
+                return future.result()
+            client.remove_pending_request(future)
             future.cancel()
-            raise AssertionError(f"no reply from {service} within {timeout} s")
-        return future.result()
+            if time.monotonic() >= end:
+                raise AssertionError(f"no reply from {service} within {timeout} s")
 
     def _client(self, srv_type, service: str):
         key = (srv_type, service)
         if not hasattr(self, "_clients"):
             self._clients = {}
+            self._answered = {}
         if key not in self._clients:
             self._clients[key] = self.node.create_client(srv_type, service)
         return self._clients[key]
@@ -221,10 +232,10 @@ class Params:
         self.node = node or fqn()
         self.srv = srv
 
-    def _call(self, name, typ, req, timeout=10.0):
+    def _call(self, name, typ, req, timeout=WAIT):
         return self.peer.call(typ, f"{self.node}/{name}", req, timeout)
 
-    def ready(self, timeout: float = 30.0):
+    def ready(self, timeout: float = WAIT):
         for name, typ in (("list_parameters", self.srv.ListParameters),
                           ("get_parameters", self.srv.GetParameters),
                           ("set_parameters", self.srv.SetParameters),
@@ -373,7 +384,3 @@ def params_file_blocks(path: Path) -> list[str]:
     """Top-level keys of a ROS parameter file (the node names its blocks are for)."""
     return re.findall(r"^([^\s#][^:]*):\s*$", path.read_text(), flags=re.M)
 
-
-def diag_values(d) -> dict[str, str]:
-    """The key-value pairs of a diagnostic_msgs/DiagnosticArray, all statuses together."""
-    return {kv.key: kv.value for s in d.status for kv in s.values}

@@ -45,11 +45,24 @@ def _check_graph(peer: r.Peer, name: str, ns: str):
             all(services.get(s) == [ty] for s, ty in want_s.items())
 
     try:
-        r.wait_until(complete, 20, what="every topic and parameter service of the node")
+        r.wait_until(complete, what="every topic and parameter service of the node")
     except AssertionError:
         raise AssertionError(f"topics {peer.topics()}\nservices {peer.services()}")
 
-    # The endpoints belong to the node (rmw_dds_common's ros_discovery_info).
+    # The endpoints belong to the node (rmw_dds_common's ros_discovery_info, which can reach
+    # rcl after the endpoints themselves: until then their node is _NODE_NAME_UNKNOWN_).
+    def owned():
+        return all([(i.node_name, i.node_namespace)
+                    for i in peer.node.get_publishers_info_by_topic(f"{base}/{t}")] == [(name, ns)]
+                   for t in PUBLISHED) and \
+            all((name, ns) in [(i.node_name, i.node_namespace)
+                               for i in peer.node.get_subscriptions_info_by_topic(f"{base}/{t}")]
+                for t in SUBSCRIBED)
+
+    try:
+        r.wait_until(owned, what="the node's name on its endpoints")
+    except AssertionError:
+        pass  # the assertions below say which
     for t in PUBLISHED:
         infos = peer.node.get_publishers_info_by_topic(f"{base}/{t}")
         assert [(i.node_name, i.node_namespace) for i in infos] == [(name, ns)], (t, infos)
@@ -86,9 +99,10 @@ def test_clock_has_exactly_one_type(peer):
     clock_pub = peer.publisher(Clock, "/clock", r.best_effort(1))
     with r.NodeProcess() as node:
         r.wait_until(lambda: (r.NODE_NAME, "/") in peer.nodes(), 30, what="the node")
-        r.wait_until(lambda: len(peer.node.get_subscriptions_info_by_topic("/clock")) >= 1, 20,
+        r.wait_until(lambda: any((s.node_name, s.node_namespace) == (r.NODE_NAME, "/")
+                                 for s in peer.node.get_subscriptions_info_by_topic("/clock")),
                      what="the node's /clock subscription")
-        r.wait_until(lambda: clock_pub.get_subscription_count() >= 1, 20, what="our /clock matched")
+        r.wait_until(lambda: clock_pub.get_subscription_count() >= 1, what="our /clock matched")
         topics = peer.topics()
         assert topics["/clock"] == ["rosgraph_msgs/msg/Clock"], topics["/clock"]
         subs = peer.node.get_subscriptions_info_by_topic("/clock")

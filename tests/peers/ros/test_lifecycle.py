@@ -69,10 +69,16 @@ class Lifecycle:
 
 
 def _quiet(collectors, seconds: float) -> bool:
+    """Nothing received for `seconds` (before the first activate nothing can be in flight)."""
     for c in collectors:
         c.take()
     time.sleep(seconds)
     return all(not c.take() for c in collectors)
+
+
+def _stamps(msgs) -> list[int]:
+    """The header stamps (ns) of stamped messages of any of the node's topics."""
+    return [r.stamp_ns(m.header.stamp) for m in msgs]
 
 
 def test_plain_node_has_no_lifecycle_services(peer):
@@ -93,10 +99,11 @@ def test_lifecycle_transitions_from_rclpy(peer):
     from lifecycle_msgs.msg import TransitionEvent
     from quartic_gait.msg import GaitEvent, GaitState
 
-    states = peer.subscribe(GaitState, "gait_state", r.reliable(5000))
-    forces = peer.subscribe(WrenchStamped, "leg_force", r.reliable(5000))
+    # Deep enough for everything of the run: a peer that falls behind must not lose a sample.
+    states = peer.subscribe(GaitState, "gait_state", r.reliable(20000))
+    forces = peer.subscribe(WrenchStamped, "leg_force", r.reliable(20000))
     events = peer.subscribe(GaitEvent, "gait_events", r.reliable(1000, transient_local=True))
-    diags = peer.subscribe(DiagnosticArray, "/diagnostics", r.reliable(10))
+    diags = peer.subscribe(DiagnosticArray, "/diagnostics", r.reliable(100))
     transitions = peer.subscribe(TransitionEvent, f"{r.fqn()}/transition_event", r.reliable(100))
     quiet = [states, forces, events, diags]
     with r.NodeProcess(args=["--ros-args", "-p", "lifecycle:=true"]) as node:
@@ -125,25 +132,42 @@ def test_lifecycle_transitions_from_rclpy(peer):
         assert {t.transition.id for t in lc.available_transitions()} == {CLEANUP, ACTIVATE, INACTIVE_SHUTDOWN}
         assert _quiet(quiet, 1.5), "published while inactive"
 
+        # Active: every tick, stamped in system time from the activation on.
+        t_activate = time.time_ns()
         assert lc.change(ACTIVATE) and lc.state() == ACTIVE
-        r.wait_until(lambda: states.count() > 500 and forces.count() > 500, 5, what="data once active")
-        got = states.collect(1.0)
-        assert abs(len(got) - r.RATE_HZ) < 0.05 * r.RATE_HZ, len(got)
+        r.wait_count(states, 1000, what="gait_state once active")
+        r.wait_count(forces, 1000, what="leg_force once active")
+        ns = _stamps(states.peek())
+        r.assert_contiguous(ns, what="gait_state once active")
+        assert ns[0] >= t_activate, (ns[0], t_activate)
 
-        assert lc.change(DEACTIVATE) and lc.state() == INACTIVE
-        time.sleep(0.2)
-        assert _quiet(quiet, 1.5), "published after deactivate"
+        # Deactivated: no sample stamped after the reply. What the node published before it may
+        # still be on its way to this peer (under load rclpy falls seconds behind), so the check
+        # is on the stamps of everything received until the next activate, not on silence.
+        assert lc.change(DEACTIVATE)
+        t_deactivated = time.time_ns()
+        assert lc.state() == INACTIVE
+        time.sleep(1.5)
+        t_activate = time.time_ns()
         # The loop resumes on a second activate.
         assert lc.change(ACTIVATE) and lc.state() == ACTIVE
-        r.wait_until(lambda: states.count() > 100, 5, what="data after the second activate")
+        r.wait_until(lambda: sum(1 for t in _stamps(states.peek()) if t >= t_activate) > 100,
+                     what="gait_state after the second activate")
         assert lc.change(DEACTIVATE) and lc.change(CLEANUP) and lc.state() == UNCONFIGURED
         assert lc.change(UNCONFIGURED_SHUTDOWN) and lc.state() == FINALIZED
         assert lc.available_transitions() == [] or \
             all(t.start_state.id == FINALIZED for t in lc.available_transitions())
-        time.sleep(0.5)
+        r.wait_until(lambda: len([e for e in transitions.peek() if e.goal_state.id < 10]) >= 7,
+                     what="the 7 transition events")
         evs = transitions.take()
         assert node.alive(), node.log()
         assert node.stop() == 0, node.log()
+
+    # Nothing stamped between the first deactivate's reply and the second activate's request.
+    for c, name in ((states, "gait_state"), (forces, "leg_force"), (events, "gait_events"),
+                    (diags, "/diagnostics")):
+        late = [t for t in _stamps(c.peek()) if t_deactivated < t < t_activate]
+        assert not late, f"{name}: {len(late)} stamped after deactivate"
 
     # ~/transition_event: every change, in order (with or without the transition states).
     goals = [e.goal_state.id for e in evs if e.goal_state.id < 10]

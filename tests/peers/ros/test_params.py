@@ -46,7 +46,7 @@ def test_set_valid_and_invalid_with_reasons(peer):
     with r.NodeProcess() as node:
         p = r.Params(peer)
         p.ready()
-        r.wait_until(lambda: states.count(), 20, what="gait_state")
+        r.wait_until(lambda: states.count(), what="gait_state")
 
         # Invalid: each refused with its reason, nothing changes.
         bad = {
@@ -71,7 +71,7 @@ def test_set_valid_and_invalid_with_reasons(peer):
         assert res[0].successful, res
         assert p.get1("amplitude") == 0.125
         states.take()
-        r.wait_until(lambda: 0.125 in _amplitudes(states), 5, what="gait_state.amplitude = 0.125")
+        r.wait_until(lambda: 0.125 in _amplitudes(states), what="gait_state.amplitude = 0.125")
 
         # One request with several: each judged on its own (rcl's set_parameters).
         res = p.set(min_speed=("yaml", "1.0"), max_speed=("yaml", "0.5"))
@@ -112,22 +112,23 @@ def test_parameter_events_after_a_set(peer):
     with r.NodeProcess() as node:
         p = r.Params(peer)
         p.ready()
-        time.sleep(0.5)
-        mine = lambda: [e for e in events.peek() if e.node == r.fqn()]  # noqa: E731
-        start = len(mine())
+        # The node's events that change a parameter (any it publishes at start-up declare them,
+        # and may reach this peer late: they are not the set's).
+        changes = lambda: [e for e in events.peek() if e.node == r.fqn() and e.changed_parameters]  # noqa: E731
+        start = len(changes())
         assert p.set(amplitude=("yaml", "0.125"))[0].successful
-        got = r.wait_until(lambda: mine()[start:], 5, what="a ParameterEvent of the node")
+        got = r.wait_until(lambda: changes()[start:], what="a ParameterEvent of the node")
         e = got[-1]
         changed = {c.name: c.value for c in e.changed_parameters}
         assert changed.keys() == {"amplitude"}, e
         assert changed["amplitude"].type == DOUBLE and changed["amplitude"].double_value == 0.125
         assert not e.new_parameters and not e.deleted_parameters
-        assert abs(r.stamp_ns(e.stamp) * 1e-9 - time.time()) < 5.0, e.stamp
+        assert abs(r.stamp_ns(e.stamp) * 1e-9 - time.time()) < r.WAIT, e.stamp
         # A refused set publishes nothing.
-        n = len(mine())
+        n = len(changes())
         assert not p.set(amplitude=("yaml", "0.01"))[0].successful
         time.sleep(1.0)
-        assert len(mine()) == n, mine()[n:]
+        assert len(changes()) == n, changes()[n:]
         assert node.alive(), node.log()
 
 
@@ -140,7 +141,7 @@ def test_parameters_the_model_cannot_run_are_rejected(peer):
     with r.NodeProcess() as node:
         p = r.Params(peer)
         p.ready()
-        r.wait_until(lambda: states.count() and cmd_vel.get_subscription_count(), 20,
+        r.wait_until(lambda: states.count() and cmd_vel.get_subscription_count(),
                      what="gait_state and the cmd_vel reader")
         res = p.set(energy_regulation=("yaml", "1e300"))
         assert not res[0].successful and res[0].reason, res
@@ -153,7 +154,7 @@ def test_parameters_the_model_cannot_run_are_rejected(peer):
         assert {s.energy_regulation for s in states.take()} == {r.EPSILON}
         # And the node still follows commands (today every later cmd_vel is rejected).
         cmd_vel.publish(Twist(linear=r_vec(5.0)))
-        r.wait_until(lambda: any(s.commanded_speed == 5.0 for s in states.take()), 10,
+        r.wait_until(lambda: any(s.commanded_speed == 5.0 for s in states.take()),
                      what="cmd_vel 5.0 followed after the refused set")
         assert node.alive(), node.log()
 
@@ -180,6 +181,6 @@ def test_world_frame_must_be_a_valid_frame_id(peer):
         assert p.set(world_frame=ok)[0].successful
         assert p.set(world_frame="base_footprint")[0].successful
         states.take()
-        r.wait_until(lambda: any(s.header.frame_id == "base_footprint" for s in states.take()), 5,
+        r.wait_until(lambda: any(s.header.frame_id == "base_footprint" for s in states.take()),
                      what="the new frame on gait_state")
         assert node.alive(), node.log()

@@ -69,7 +69,7 @@ def test_params_file_applied_under_the_default_name(peer):
             name, ns = _other_nodes(peer)[0]
             assert (name, ns) == (r.NODE_NAME, "/")
             assert _read_back(peer, name, ns) == [0.125, r.MASS]
-            r.wait_until(lambda: states.count(), 10, what="gait_state")
+            r.wait_until(lambda: states.count(), what="gait_state")
             assert {s.amplitude for s in states.take()} == {0.125}
             assert node.alive(), node.log()
 
@@ -93,7 +93,7 @@ def test_params_file_without_a_block_for_the_node_warns(peer):
                 return [m for m in lines if "other_node" in m and "/robot/quartic_gait_node" in m]
 
             try:
-                r.wait_until(warned, 5, what="a warning naming the file's blocks")
+                r.wait_until(warned, what="a warning naming the file's blocks")
             except AssertionError:
                 raise AssertionError(f"no such warning; node output:\n{node.log()[-2000:]}")
             assert node.alive(), node.log()

@@ -1,8 +1,6 @@
 """QoS with rclpy's profiles: a best-effort (sensor-data) subscriber and a reliable one both
 receive the per-tick streams, and a late transient_local subscriber gets the retained events."""
 
-import time
-
 import rosqg as r
 
 
@@ -14,27 +12,39 @@ def test_best_effort_and_reliable_subscribers_both_receive(peer):
     assert qos_profile_sensor_data.reliability == r.ReliabilityPolicy.BEST_EFFORT
     sensor = peer.subscribe(GaitState, "gait_state", qos_profile_sensor_data)
     sensor_force = peer.subscribe(WrenchStamped, "leg_force", qos_profile_sensor_data)
-    reliable = peer.subscribe(GaitState, "gait_state", r.reliable(10000))
+    reliable = peer.subscribe(GaitState, "gait_state", r.reliable(20000))
     with r.NodeProcess() as node:
-        r.wait_until(lambda: sensor.count() and reliable.count() and sensor_force.count(), 30,
+        r.wait_until(lambda: sensor.count() and reliable.count() and sensor_force.count(),
                      what="samples on both subscribers")
         sensor.take(), reliable.take(), sensor_force.take()
-        time.sleep(2.0)
+
+        # Until each has its share: 2000 ticks on the reliable one, 200 on each best-effort one
+        # (keep last 5: how many arrive depends on how fast this peer takes them, which under load
+        # is a fraction of the 1 kHz), and the reliable stream past the 200th best-effort sample,
+        # so that those are compared with it.
+        def enough():
+            be = sensor.peek()
+            return (reliable.count() >= 2000 and len(be) >= 200 and sensor_force.count() >= 200
+                    and r.stamp_ns(reliable.peek()[-1].header.stamp) >= r.stamp_ns(be[199].header.stamp))
+
+        r.wait_until(enough, 60, what="2000 reliable and 200 best-effort samples of each topic")
         be, rel, bef = sensor.take(), reliable.take(), sensor_force.take()
         assert node.alive(), node.log()
-    # Reliable: every tick (consecutive 1 ms stamps). Best effort: most of them on loopback
-    # (keep last 5 in rclpy's sensor-data profile; typically all of them here).
-    ns = [r.stamp_ns(s.header.stamp) for s in rel]
-    assert {b - a for a, b in zip(ns, ns[1:])} == {1_000_000}
-    assert len(rel) > 1800, len(rel)
-    assert len(be) > 0.5 * len(rel), (len(be), len(rel))
-    assert len(bef) > 0.5 * len(rel), (len(bef), len(rel))
-    # The same data: every best-effort sample is one of the reliable stream's.
+    # Reliable: every tick (consecutive 1 ms stamps).
+    r.assert_contiguous(r.tick_stamps(rel), what="reliable gait_state")
+    # Best effort: what arrives is the node's ticks in order (later ones may be missing).
+    for name, msgs in (("best-effort gait_state", be), ("best-effort leg_force", bef)):
+        ns = r.tick_stamps(msgs)
+        assert all(b > a and (b - a) % 1_000_000 == 0 for a, b in zip(ns, ns[1:])), name
+    # The same data: every best-effort sample within the reliable stream's span is one of its.
     rel_by = {r.stamp_ns(s.header.stamp): s for s in rel}
-    common = [s for s in be if r.stamp_ns(s.header.stamp) in rel_by]
-    assert len(common) > 0.5 * len(be)
+    lo, hi = min(rel_by), max(rel_by)
+    common = [s for s in be if lo <= r.stamp_ns(s.header.stamp) <= hi]
+    assert len(common) >= 150, (len(common), len(be))
     for s in common:
-        assert s.force.x == rel_by[r.stamp_ns(s.header.stamp)].force.x
+        t = r.stamp_ns(s.header.stamp)
+        assert t in rel_by, t
+        assert s.force.x == rel_by[t].force.x and s.com_position.x == rel_by[t].com_position.x
 
 
 def test_late_transient_local_subscriber_gets_retained_events(peer):
@@ -42,14 +52,17 @@ def test_late_transient_local_subscriber_gets_retained_events(peer):
 
     states = peer.subscribe(GaitState, "gait_state", r.reliable(10))
     with r.NodeProcess() as node:
-        r.wait_until(lambda: states.count(), 30, what="first gait_state")
-        # A few strides (≈ 0.7 s each) before the late subscriber joins.
-        time.sleep(3.0)
+        r.wait_until(lambda: states.count(), what="first gait_state")
+        # A few strides (≈ 0.7 s each) of the node's time before the late subscriber joins.
+        first_ns = r.stamp_ns(states.peek()[0].header.stamp)
+        r.wait_until(lambda: r.stamp_ns(states.peek()[-1].header.stamp) >= first_ns + 3_000_000_000,
+                     what="3 s of ticks")
         joined_ns = r.stamp_ns(states.take()[-1].header.stamp)
         late = peer.subscribe(GaitEvent, "gait_events", r.reliable(1000, transient_local=True))
         volatile = peer.subscribe(GaitEvent, "gait_events", r.reliable(1000))
-        r.wait_until(lambda: late.count() >= 9, 20, what="retained events for the late subscriber")
-        time.sleep(0.5)
+        r.wait_until(lambda: len([e for e in late.peek() if r.stamp_ns(e.header.stamp) < joined_ns]) >= 9,
+                     what="retained events for the late subscriber")
+        r.wait_until(lambda: volatile.count(), what="events on the volatile subscriber")
         got, vol = late.take(), volatile.take()
         assert node.alive(), node.log()
     before = [e for e in got if r.stamp_ns(e.header.stamp) < joined_ns]

@@ -32,7 +32,7 @@ def test_rosout_carries_the_node_log_lines_with_its_name(peer):
                              what="the start-up line on /rosout")[0]
         _reject_a_command(peer)
         warn = r.wait_until(lambda: [m for m in logs.peek() if m.level == WARN and "rejected" in m.msg],
-                            10, what="the rejected-command warning on /rosout")[0]
+                            what="the rejected-command warning on /rosout")[0]
         assert node.alive(), node.log()
     for m in (start, warn):
         assert m.name == r.logger_name(), m.name
@@ -55,7 +55,7 @@ def _remapped_warning(peer, logs, name, ns, extra=()):
         r.wait_until(lambda: pub.get_subscription_count(), 20, what="the node's cmd_vel reader")
         pub.publish(Twist(linear=Vector3(x=-1.0)))
         warn = r.wait_until(lambda: [m for m in logs.peek() if m.level == WARN and "rejected" in m.msg],
-                            10, what="the warning on /rosout")[0]
+                            what="the warning on /rosout")[0]
         assert node.alive(), node.log()
     return warn
 

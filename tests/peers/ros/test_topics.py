@@ -20,7 +20,7 @@ def _subscribe_all(peer):
         "leg_force": peer.subscribe(WrenchStamped, "leg_force", r.reliable(20000)),
         "com_odom": peer.subscribe(Odometry, "com_odom", r.reliable(20000)),
         "gait_events": peer.subscribe(GaitEvent, "gait_events", r.reliable(1000, transient_local=True)),
-        "diagnostics": peer.subscribe(DiagnosticArray, "/diagnostics", r.reliable(10)),
+        "diagnostics": peer.subscribe(DiagnosticArray, "/diagnostics", r.reliable(100)),
     }
 
 
@@ -51,31 +51,52 @@ def check_impedance_law(s):
     assert abs(c - s.damping) <= 1e-9 * scale + 1e-12, (c, s.damping)
 
 
+def _matched(a, b) -> int:
+    """How many stamps two per-tick streams have in common."""
+    return len(set(r.tick_stamps(a)) & set(r.tick_stamps(b)))
+
+
 def test_every_topic_decoded_with_values_checked(peer):
     subs = _subscribe_all(peer)
+    t_start = time.time_ns()
     with r.NodeProcess() as node:
-        r.wait_until(lambda: subs["gait_state"].count() > 0, 30, what="first gait_state")
+        r.wait_until(lambda: subs["gait_state"].count() > 0, what="first gait_state")
         for c in subs.values():
             if c is not subs["gait_events"]:
                 c.take()
-        t0 = time.monotonic()
-        time.sleep(4.0)
+        states, forces, odoms = subs["gait_state"], subs["leg_force"], subs["com_odom"]
+        events, diags = subs["gait_events"], subs["diagnostics"]
+
+        # 4 s of the node's ticks (a count, not a time: under load the peer receives the
+        # streams late, never out of order or with gaps), the diagnostics of those seconds, and
+        # the events up to the 3000th tick, so that every phase below has its events.
+        def enough():
+            s = states.peek()
+            return (len(s) >= 4000 and forces.count() >= 4000 and odoms.count() >= 4000
+                    and diags.count() >= 3 and events.count() >= 9
+                    and r.stamp_ns(events.peek()[-1].header.stamp) > r.stamp_ns(s[3000].header.stamp)
+                    and _matched(s, forces.peek()) > 3000 and _matched(s, odoms.peek()) > 3000)
+
+        try:
+            r.wait_until(enough, 60, what="4000 ticks on each per-tick topic, 3 diagnostics, 9 events")
+        except AssertionError:
+            counts = {k: c.count() for k, c in subs.items()}
+            raise AssertionError(f"received {counts}\n{node.log()[-2000:]}")
         got = {k: c.take() for k, c in subs.items()}
-        wall = time.monotonic() - t0
+        t_end = time.time_ns()
         assert node.alive(), node.log()
 
     states, forces, odoms = got["gait_state"], got["leg_force"], got["com_odom"]
     events, diags = got["gait_events"], got["diagnostics"]
 
-    # 1 kHz on the tick grid: consecutive 1 ms stamps, no gap, as many as the wall time allows.
-    ns = [r.stamp_ns(s.header.stamp) for s in states]
-    steps = {b - a for a, b in zip(ns, ns[1:])}
-    assert steps == {1_000_000}, sorted(steps)[:5]
-    assert abs(len(states) / wall - r.RATE_HZ) < 0.05 * r.RATE_HZ, (len(states), wall)
-    # Stamps are ROS (system) time now, advancing with the wall clock.
-    assert abs(ns[-1] * 1e-9 - time.time()) < 5.0
+    # 1 kHz on the tick grid: consecutive 1 ms stamps, no gap.
+    ns = r.tick_stamps(states)
+    r.assert_contiguous(ns, what="gait_state")
+    # Stamps are ROS (system) time: stamped while this test ran.
+    assert t_start <= ns[0] and ns[-1] <= t_end, (t_start, ns[0], ns[-1], t_end)
     assert all(s.header.frame_id == "odom" for s in states)
-    assert len(forces) > 3000 and len(odoms) > 3000, (len(forces), len(odoms))
+    r.assert_contiguous(r.tick_stamps(forces), what="leg_force")
+    r.assert_contiguous(r.tick_stamps(odoms), what="com_odom")
 
     # The impedance law of GaitState against its force, to 1e-9 relative.
     stance = [s for s in states if s.phase == r.STANCE]
@@ -128,30 +149,29 @@ def test_every_topic_decoded_with_values_checked(peer):
         if e.kind == r.TOUCHDOWN:
             assert abs(e.foot_position.z) < 1e-9, e
     # The phase of every tick agrees with the events around it (ticks within 1 ms of an event
-    # are skipped: the event time is exact, the tick grid is not).
+    # are skipped: the event time is exact, the tick grid is not; so are ticks after the last
+    # event received, whose next event may still be on its way).
     ev = [(r.stamp_ns(e.header.stamp), e.kind) for e in events]
     checked = 0
     for t, s in by_stamp.items():
         before = [k for (te, k) in ev if te < t]
-        if not before or any(abs(te - t) < 1_000_000 for te, _ in ev):
+        if not before or t > ev[-1][0] or any(abs(te - t) < 1_000_000 for te, _ in ev):
             continue
         stance_expected = before[-1] == r.TOUCHDOWN
         assert (s.phase == r.STANCE) == stance_expected, (t, s.phase, before[-1])
         checked += 1
     assert checked > 2000, checked
 
-    # /diagnostics at 1 Hz, one status of this node.
-    assert 3 <= len(diags) <= 6, len(diags)
+    # /diagnostics at 1 Hz (stamped a second apart, give or take the publishing thread's wake-up),
+    # one status of this node.
+    r.assert_diagnostics_at_1hz(diags)
     st = diags[-1].status[0]
     assert st.hardware_id == r.fqn(), st.hardware_id
     values = {kv.key: kv.value for kv in st.values}
     for key in ("rate_hz_target", "rate_hz_achieved", "jitter_p99_us", "overruns", "dropped_samples",
                 "rejected_commands", "commanded_speed", "actual_speed", "speed_regulation"):
         assert key in values, values
-    assert abs(float(values["rate_hz_achieved"]) - r.RATE_HZ) < 20.0, values
-    from diagnostic_msgs.msg import DiagnosticStatus
-
-    assert st.level == DiagnosticStatus.OK, (st.level, st.message)  # `byte`: bytes in rclpy
+    r.assert_diagnostics_healthy(diags)
 
 
 def test_tf_decoded_when_enabled(peer):
@@ -161,8 +181,9 @@ def test_tf_decoded_when_enabled(peer):
     tf = peer.subscribe(TFMessage, "/tf", r.reliable(5000))
     states = peer.subscribe(GaitState, "gait_state", r.reliable(5000))
     with r.NodeProcess(args=["--ros-args", "-p", "publish_tf:=true", "-p", "world_frame:=map"]) as node:
-        r.wait_until(lambda: tf.count() > 100 and states.count() > 100, 30, what="/tf and gait_state")
-        time.sleep(1.0)
+        stamps = lambda c: {r.stamp_ns(m.transforms[0].header.stamp) for m in c.peek()}  # noqa: E731
+        r.wait_until(lambda: len(stamps(tf) & set(r.tick_stamps(states.peek()))) > 1000,
+                     what="1000 ticks on both /tf and gait_state")
         tfs, sts = tf.take(), states.take()
         assert node.alive(), node.log()
     by_stamp = {r.stamp_ns(s.header.stamp): s for s in sts}
@@ -178,5 +199,5 @@ def test_tf_decoded_when_enabled(peer):
             assert (tr.x, tr.y, tr.z) == _vec(s.com_position)
             q = t.transform.rotation
             assert (q.x, q.y, q.z, q.w) == (0.0, 0.0, 0.0, 1.0)
-    assert matched > 500, matched
+    assert matched > 1000, matched
     assert all(s.header.frame_id == "map" for s in sts)
