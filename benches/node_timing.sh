@@ -54,6 +54,7 @@ print(f"                      ref  p50 {ref['wake_p50_us']:.1f} / p99 {ref['wake
 print(f"compute + hand-off    p50 {node['compute_p50_us']:.1f} / p99 {node['compute_p99_us']:.1f} us"
       f"  (goal p99 <= 20 us: {'met' if node['compute_p99_us'] <= 20 else 'NOT met'})")
 if "latency_p50_us" in peer:
-    print(f"stamp-to-receive      p50 {peer['latency_p50_us']:.1f} / p99 {peer['latency_p99_us']:.1f} us ({peer['received']} samples at the peer)")
+    print(f"stamp-to-receive      p50 {peer['latency_p50_us']:.1f} / p99 {peer['latency_p99_us']:.1f} us ({peer['received']} samples at the peer,"
+          f" {peer['received_per_s']:.0f} /s)")
 print(f"node CPU              {cpu:.1f} % of one core (goal <= 10 %)")
 PY

@@ -45,13 +45,16 @@ def recorded():
     with q.NodeProcess() as node:
         q.wait_until(lambda: readers["/gait_state"].take(N=1), 20, what="first gait_state")
         data = {topic: [] for topic in TOPICS}
-        import time
 
-        end = time.monotonic() + 2.5
-        while time.monotonic() < end:
+        # 2.5 s of ticks on each per-tick topic (a count: under load they come late), the events
+        # of those strides and a diagnostics window.
+        def enough():
             for topic, r in readers.items():
                 data[topic].extend(q.take_all(r))
-            time.sleep(0.02)
+            return (all(len(data[t]) >= 2500 for t in ("/leg_force", "/com_odom", "/gait_state"))
+                    and len(data["/gait_events"]) >= 3 and data["/diagnostics"])
+
+        q.wait_until(enough, what="2500 ticks per topic, 3 events, a diagnostics window")
         assert node.alive(), node.log()
     return data
 

@@ -1,7 +1,8 @@
 """Benchmark peer: receives gait_state for SECONDS and reports stamp-to-receive latency.
 
 The stamp is the tick time t_k, so the latency includes the loop's wake-up lateness plus the
-compute, hand-off, publish and DDS delivery: an upper bound of publish-to-receive.
+compute, hand-off, publish and DDS delivery: an upper bound of publish-to-receive. The samples
+received per second are this peer's rate, a benchmark figure (the peer tests assert stamps).
     node_bench_peer.py SECONDS   (prints one JSON line)
 """
 
@@ -28,7 +29,7 @@ def main():
         n += len(got)
         time.sleep(0.0002)
     lat.sort()
-    out = {"received": n}
+    out = {"received": n, "received_per_s": n / seconds}
     if lat:
         out.update({
             "latency_p50_us": lat[len(lat) // 2] / 1e3,

@@ -37,8 +37,19 @@ def test_commands_followed_and_bad_ones_rejected():
         q.take_all(events_r)
 
         amp_w.write(q.Float64(0.13))
-        states = q.collect(states_r, 2.5)
-        events = q.collect(events_r, 0.1)
+        # Until δ = 0.13 is in force with its limit cycle's speed commanded (the worker's, a few
+        # ticks to a stride after the switch) and the events up to the switch are here.
+        states: list = []
+        events: list = []
+
+        def switched():
+            states.extend(q.take_all(states_r))
+            events.extend(q.take_all(events_r))
+            return (states and states[-1].amplitude == 0.13 and 5.5 < states[-1].commanded_speed < 6.5
+                    and events and q.stamp_ns(events[-1].header) >= q.stamp_ns(
+                        next(s for s in states if s.amplitude == 0.13).header))
+
+        q.wait_until(switched, what="δ = 0.13, its limit cycle's speed and the apex of the switch")
         # Bad commands; 2.0 m/s is inside [min_speed, max_speed] but out of the amplitude's reach
         # (the worker finds no limit cycle that slow), so it is rejected after the analysis.
         for v in (math.nan, math.inf, -1.0, 100.0, 2.0):
@@ -48,11 +59,16 @@ def test_commands_followed_and_bad_ones_rejected():
         diags: list = []
         try:
             d = q.wait_until(lambda: (lambda v: v if v.get("rejected_commands") == "9" else None)(
-                _latest_diag(diag_r, diags)), 10, what="rejected_commands = 9")
+                _latest_diag(diag_r, diags)), what="rejected_commands = 9")
         except AssertionError:
             raise AssertionError(f"diagnostics: {_latest_diag(diag_r, diags)}\n{node.log()}")
-        after = q.collect(states_r, 1.0)
-        logs = q.collect(rosout_r, 0.5)
+        after: list = []
+        q.wait_until(lambda: after.extend(q.take_all(states_r)) or len(after) >= 1000,
+                     what="1000 ticks after the rejected commands")
+        logs: list = []
+        q.wait_until(lambda: logs.extend(q.take_all(rosout_r)) or
+                     [m for m in logs if m.level == 30 and "rejected" in m.msg],
+                     what="the rejected-command warning on /rosout")
         assert node.alive(), node.log()
 
     # δ switched at an apex: before it 0.1219, from the apex on 0.13.
@@ -109,12 +125,17 @@ def _regulate(args: list[str], start_speed: float, target: float, max_strides: i
         diags: list = []
         d = q.wait_until(lambda: (lambda v: v if v.get("speed_regulation") == "on"
                                   and v.get("commanded_speed") == f"{target:.4f}" else None)(
-            _latest_diag(diag_r, diags)), 5, what="diagnostics with regulation on")
+            _latest_diag(diag_r, diags)), what="diagnostics with regulation on")
         # cmd_amplitude turns regulation off: δ fixed again from the next apex.
         amp_w.write(q.Float64(0.125))
-        off = q.collect(states_r, 2.0)
+        off: list = []
+        q.wait_until(lambda: off.extend(q.take_all(states_r)) or (off and off[-1].amplitude == 0.125),
+                     what="δ = 0.125 on gait_state")
+        q.wait_until(lambda: off.extend(q.take_all(states_r)) or
+                     len(off) - next(i for i, s in enumerate(off) if s.amplitude == 0.125) >= 1000,
+                     what="1000 ticks at δ = 0.125")
         d_off = q.wait_until(lambda: (lambda v: v if v.get("speed_regulation") == "off" else None)(
-            _latest_diag(diag_r, diags)), 5, what="diagnostics with regulation off")
+            _latest_diag(diag_r, diags)), what="diagnostics with regulation off")
         assert node.alive(), node.log()
 
     assert abs(float(d["actual_speed"]) - target) <= 0.01 * target, d
@@ -148,17 +169,17 @@ def _regulate(args: list[str], start_speed: float, target: float, max_strides: i
 
 def test_cmd_vel_regulates_speed_at_the_marathon_regulation():
     # The default gait (ε = 5): limit cycle 5.463 m/s; slowing to 5.0 m/s takes a few strides.
-    _regulate([], 5.4632, 5.0, 10, 20)
+    _regulate([], 5.4632, 5.0, 10, 2 * q.WAIT)
 
 
 def test_cmd_vel_regulates_speed_at_strong_regulation():
     # ε = 50: limit cycle 5.489 m/s at δ = 0.1219; settles within 6 strides.
-    _regulate(["--ros-args", "-p", "energy_regulation:=50"], 5.4886, 5.0, 6, 15)
+    _regulate(["--ros-args", "-p", "energy_regulation:=50"], 5.4886, 5.0, 6, 2 * q.WAIT)
 
 
 def test_command_flood_keeps_the_loop_rate():
     peer = q.Peer()
-    diag_r = peer.reader("diagnostics", q.DiagnosticArray)
+    diag_r = peer.reader("diagnostics", q.DiagnosticArray, q.qos_reliable(100))
     states_r = peer.reader("gait_state", q.GaitState, q.qos_reliable(100))
     vel_w = peer.writer("cmd_vel", q.Twist, q.qos_reliable(100))
     with q.NodeProcess() as node:
@@ -182,20 +203,22 @@ def test_command_flood_keeps_the_loop_rate():
             delay = next_t - time.monotonic()
             if delay > 0:
                 time.sleep(delay)
-        elapsed = time.monotonic() - t0
-        diags.extend(q.collect(diag_r, 1.5))
+        # The window that ends after the flood, too.
+        n = len(diags)
+        q.wait_until(lambda: diags.extend(q.take_all(diag_r)) or len(diags) > n, what="diagnostics after the flood")
         assert node.alive(), node.log()
         node.stop()
         summary = node.summary
-    assert sent / elapsed > 5000, f"the peer managed only {sent / elapsed:.0f} commands/s"
-    rates = [float(q.diag_values(d)["rate_hz_achieved"]) for d in diags]
-    assert len(rates) >= 8
-    # What the flood must not do is lose ticks: the loop runs every tick, each to its own t_k
-    # (late ones are caught up), so the run is contiguous and its mean rate is 1 kHz up to the
-    # end effects of the 10 s window. How evenly the ticks come on a loaded 2-core machine is
-    # wall-clock timing, measured by benches/node_timing.sh (1 s windows, jitter percentiles),
-    # not asserted here.
+    # How many commands a second this peer manages is its own speed (a benchmark figure); what
+    # the flood must not do is lose ticks: the loop runs every tick, each to its own t_k (late
+    # ones are caught up), so the run is contiguous, nothing is dropped, and its mean rate is
+    # 1 kHz up to the end effects of the run. How evenly the ticks come on a loaded 2-core
+    # machine is wall-clock timing, measured by benches/node_timing.sh (1 s windows, jitter
+    # percentiles), not asserted here.
+    q.assert_diagnostics_at_1hz(diags, at_least=8)
+    assert all(q.diag_values(d)["dropped_samples"] == "0" for d in diags), diags[-1]
     assert summary is not None
     assert summary["contiguous"], summary
+    assert summary["sample_drops"] == 0, summary
     assert abs(summary["mean_rate_hz"] - 1000.0) < 10.0, summary
     assert summary["rejected_commands"] > 1000, summary

@@ -23,11 +23,12 @@ def test_peer_leaves_and_rejoins():
         time.sleep(2.0)
         assert node.alive(), node.log()
         peer2 = q.Peer()
-        r2 = peer2.reader("gait_state", q.GaitState, q.qos_reliable(100))
+        r2 = peer2.reader("gait_state", q.GaitState, q.qos_reliable(5000))
         got = q.wait_until(lambda: q.take_all(r2), 20, what="data after rejoining")
         assert got
-        more = q.collect(r2, 1.0)
-        assert len(more) > 500
+        more: list = []
+        q.wait_until(lambda: more.extend(q.take_all(r2)) or len(more) >= 1000, what="1000 ticks after rejoining")
+        q.assert_contiguous([q.stamp_ns(s.header) for s in more], what="gait_state after rejoining")
         assert node.alive(), node.log()
 
 
@@ -43,16 +44,25 @@ def test_sim_time_drives_the_loop():
         # Nothing is published before the first /clock.
         time.sleep(0.5)
         assert not q.take_all(states_r)
+        # The node's /clock reader is best effort, keep last 1: a value written once can be lost
+        # or overwritten before the node takes it, so the first and the last values are held
+        # (written again) until the node's stamps show it has them.
         sim = t0
-        last = t0
+        states = q.resend_until(lambda: clock_w.write(q.Clock(q.Time(sim // 1_000_000_000, 0))),
+                                lambda: q.take_all(states_r), q.WAIT, every=0.01, what="the first tick")
         for _ in range(300):  # 300 × 5 ms of sim time, at about 2× real time
-            clock_w.write(q.Clock(q.Time(sim // 1_000_000_000, sim % 1_000_000_000)))
-            last = sim
             sim += 5_000_000
+            clock_w.write(q.Clock(q.Time(sim // 1_000_000_000, sim % 1_000_000_000)))
             time.sleep(0.0025)
-        time.sleep(0.5)
-        states = q.collect(states_r, 0.5)
-        diags = q.collect(diag_r, 1.2)
+        last = sim
+        q.resend_until(lambda: clock_w.write(q.Clock(q.Time(last // 1_000_000_000, last % 1_000_000_000))),
+                       lambda: states.extend(q.take_all(states_r)) or
+                       (states and q.stamp_ns(states[-1].header) >= last), q.WAIT, every=0.01,
+                       what="the tick of the last /clock")
+        diags: list = []
+        q.wait_until(lambda: diags.extend(q.take_all(diag_r)) or
+                     [d for d in diags if q.stamp_ns(d.header) == last], what="diagnostics at the last /clock")
+        states.extend(q.take_all(states_r))
         assert node.alive(), node.log()
     # /diagnostics is stamped with sim time too: 0 before the first /clock (as rclcpp), then the
     # latest /clock value; never the system time.
@@ -60,12 +70,10 @@ def test_sim_time_drives_the_loop():
     assert dstamps, "no diagnostics"
     assert all(d == 0 or t0 <= d <= last for d in dstamps), dstamps
     assert any(t0 <= d <= last for d in dstamps), dstamps
+    # One tick per simulated ms from the first /clock to the last, none beyond.
     ns = [q.stamp_ns(s.header) for s in states]
-    assert ns, "no samples under sim time"
-    assert ns[0] == t0
-    assert ns[-1] <= last
-    assert ns[-1] >= last - 10_000_000
-    assert {b - a for a, b in zip(ns, ns[1:])} == {1_000_000}
+    assert (ns[0], ns[-1]) == (t0, last), (ns[0], ns[-1], t0, last)
+    q.assert_contiguous(ns, what="gait_state under simulated time")
 
 
 def test_malformed_params_file_exits_naming_file_and_line():

@@ -69,14 +69,18 @@ def test_bad_odometry_is_rejected_and_good_odometry_makes_feedback_live():
             raise AssertionError(f"diagnostics: {_diag(diag_r, diags)}\n{node.log()}")
         assert d["feedback"] == "speed" and d["feedback_live"] == "no", d
         assert d["measured_rejected"] == "6", d
-        logs = q.collect(rosout_r, 0.5)
-        assert any("rejected measured_odom" in m.msg for m in logs), [m.msg for m in logs]
+        logs: list = []
+        try:
+            q.wait_until(lambda: logs.extend(q.take_all(rosout_r)) or
+                         any("rejected measured_odom" in m.msg for m in logs), what="the warning on /rosout")
+        except AssertionError:
+            raise AssertionError([m.msg for m in logs])
 
         # Now a good robot: the template's own centre of mass, echoed back until the node reports
-        # live feedback and 8 measured apexes (bounded: 10 s).
+        # live feedback and 8 measured apexes (≈ 6 s; bounded).
         q.take_all(odom_r)
         diags.clear()
-        end = time.monotonic() + 10.0
+        end = time.monotonic() + q.WAIT
         sent = 0
         d = {}
         while time.monotonic() < end:
@@ -88,7 +92,7 @@ def test_bad_odometry_is_rejected_and_good_odometry_makes_feedback_live():
             if d.get("feedback_live") == "yes" and int(d.get("measured_apexes", "0")) >= 8:
                 break
             time.sleep(0.002)
-        states = q.collect(states_r, 0.3)
+        states = q.wait_until(lambda: q.take_all(states_r), what="gait_state")
         assert node.alive(), node.log()
     assert sent > 2000, sent
     assert int(d["measured_apexes"]) >= 8, d
@@ -107,13 +111,17 @@ def test_resync_restarts_the_template_from_the_measured_apex():
     with q.NodeProcess(args=["--ros-args", "-p", "feedback:=resync"]) as node:
         q.wait_until(lambda: odom_r.take(N=1), 20, what="first com_odom")
         q.wait_until(lambda: meas_w.get_matched_subscriptions(), 20, what="measured_odom reader")
-        end = time.monotonic() + 3.0
+        # Echoed until the node has resynced 4 times (≈ 4 strides, 3 s; bounded).
+        events: list = []
+        end = time.monotonic() + q.WAIT
         while time.monotonic() < end:
             for o in q.take_all(odom_r):
                 o.pose.pose.position.x += 0.3
                 meas_w.write(o)
+            events.extend(q.take_all(events_r))
+            if sum(1 for e in events if e.kind == q.RESYNC) >= 4 and events[-1].kind != q.RESYNC:
+                break
             time.sleep(0.002)
-        events = q.collect(events_r, 0.2)
         assert node.alive(), node.log()
     resyncs = [e for e in events if e.kind == q.RESYNC]
     assert len(resyncs) >= 4, [e.kind for e in events]

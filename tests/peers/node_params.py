@@ -5,8 +5,6 @@ A rejected set says why; read-only parameters refuse run-time changes; an accept
 parameter reaches the gait at the next apex.
 """
 
-import time
-
 import qg_peer as q
 
 NODE = "quartic_gait_node"
@@ -19,13 +17,24 @@ class Service:
         self.r = q.DataReader(peer.dp, q.Topic(peer.dp, f"rr/{NODE}/{name}Reply", resp), qos=q.qos_reliable())
         self.name = base
 
+        self.answered = False
+
     def ready(self):
         return self.w.get_matched_subscriptions() and self.r.get_matched_publications()
 
-    def call(self, request, timeout: float = 10.0):
+    def call(self, request, timeout: float = q.WAIT):
+        """Until this service has answered once, the request is sent again every 3 s
+        (`q.resend_until`: the node's reply writer may not have matched our reader yet, and a
+        reply written before that is lost); then once. The Fast DDS layout has no request id
+        in the payload, so a resend is only ever for a reply that has not come at all."""
         q.take_all(self.r)
-        self.w.write(request)
-        got = q.wait_until(lambda: q.take_all(self.r), timeout, what=f"{self.name} reply")
+        if self.answered:
+            self.w.write(request)
+            got = q.wait_until(lambda: q.take_all(self.r), timeout, what=f"{self.name} reply")
+        else:
+            got = q.resend_until(lambda: self.w.write(request), lambda: q.take_all(self.r), timeout,
+                                 every=3.0, what=f"{self.name} reply")
+            self.answered = True
         return got[-1]
 
 
@@ -38,7 +47,6 @@ def test_parameter_services():
     states_r = peer.reader("gait_state", q.GaitState, q.qos_reliable(5000))
     with q.NodeProcess() as node:
         q.wait_until(lambda: all(s.ready() for s in (get, set_, lst, desc)), 30, what="parameter services")
-        time.sleep(0.5)
 
         names = lst.call(q.ListParametersRequest([], 0)).result.names
         for n in ("mass", "leg_length", "stiffness", "energy_regulation", "amplitude", "vbla_mu", "gravity",
@@ -64,8 +72,11 @@ def test_parameter_services():
         q.take_all(states_r)
         r = set_.call(q.SetParametersRequest([q.Parameter("amplitude", q.pdouble(0.125))])).results
         assert r[0].successful, r
-        states = q.collect(states_r, 2.0)
+        # From the next apex on the gait runs δ = 0.125, and keeps it.
+        states: list = []
+        q.wait_until(lambda: states.extend(q.take_all(states_r)) or
+                     [s for s in states if s.amplitude == 0.125][1000:], what="1000 ticks at δ = 0.125")
         assert get.call(q.GetParametersRequest(["amplitude"])).values[0].double_value == 0.125
         assert node.alive(), node.log()
-    assert any(s.amplitude == 0.125 for s in states)
-    assert states[-1].amplitude == 0.125
+    k = next(i for i, s in enumerate(states) if s.amplitude == 0.125)
+    assert all(s.amplitude == 0.125 for s in states[k:])

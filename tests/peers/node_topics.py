@@ -46,19 +46,21 @@ def test_discovery_topics_and_values():
 
         q.wait_until(lambda: readers["gait_state"].take(N=1), 20, what="first gait_state")
         got = {name: [] for name in readers}
-        import time
 
-        t_end = time.monotonic() + 4.0
-        while time.monotonic() < t_end:
+        # 4 s of the node's ticks on each per-tick topic and the diagnostics of those seconds: a
+        # count, not a time (under load the peer takes them late, never with gaps).
+        def enough():
             for name, r in readers.items():
                 got[name].extend(q.take_all(r))
-            time.sleep(0.02)
+            return (all(len(got[n]) >= 4000 for n in ("gait_state", "leg_force", "com_odom"))
+                    and len(got["diagnostics"]) >= 3 and len(got["gait_events"]) >= 9)
+
+        q.wait_until(enough, q.WAIT, what="4000 ticks on each per-tick topic, 3 diagnostics, 9 events")
         assert node.alive(), node.log()
 
     states, forces, odoms = got["gait_state"], got["leg_force"], got["com_odom"]
     events, diags = got["gait_events"], got["diagnostics"]
-    # 1 kHz for ~4 s, every sample received (reliable, the reader keeps up).
-    assert len(states) > 3000, len(states)
+    # Every sample received (reliable, deep enough for the peer's delays).
     assert len(forces) > 3000 and len(odoms) > 3000
 
     # Stamps on the tick grid: consecutive, 1 ms apart, no gaps.
@@ -128,9 +130,9 @@ def test_discovery_topics_and_values():
             assert abs(e.foot_position.z) < 1e-9
 
     # Diagnostics at 1 Hz with the documented keys.
-    assert 2 <= len(diags) <= 6, len(diags)
+    q.assert_diagnostics_at_1hz(diags)
     d = q.diag_values(diags[-1])
     for key in ("rate_hz_achieved", "jitter_p50_us", "jitter_p99_us", "jitter_max_us", "overruns",
                 "dropped_samples", "rejected_commands", "commanded_speed", "actual_speed"):
         assert key in d, d
-    assert abs(float(d["rate_hz_achieved"]) - 1000.0) < 20.0, d
+    q.assert_diagnostics_healthy(diags)
