@@ -44,7 +44,10 @@ fn python_dds_peer_tests() {
         .args(files.iter().map(|f| format!("{root}/tests/peers/{f}")))
         .env("QG_NODE_BIN", env!("CARGO_BIN_EXE_quartic_gait_node"))
         // tests/peers/ros holds node_checks.py, shared with the rclpy peers.
-        .env("PYTHONPATH", format!("{root}/tests/peers:{root}/tests/peers/ros"))
+        .env(
+            "PYTHONPATH",
+            format!("{root}/tests/peers:{root}/tests/peers/ros"),
+        )
         .current_dir(root);
     let status = cmd.status().expect("run tests/netns_run.sh");
     assert!(status.success(), "peer tests failed: {status}");
