@@ -41,6 +41,7 @@ fn python_dds_peer_tests() {
         .arg(format!("{root}/tests/netns_run.sh"))
         .arg(&python)
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider"])
+        .arg("--durations=5")
         .args(files.iter().map(|f| format!("{root}/tests/peers/{f}")))
         .env("QG_NODE_BIN", env!("CARGO_BIN_EXE_quartic_gait_node"))
         // tests/peers/ros holds node_checks.py, shared with the rclpy peers.

@@ -61,6 +61,8 @@ fn pytest(python: &str, files: &[String], pythonpath: &str, ld: Option<&str>) ->
         .arg(format!("{ROOT}/tests/netns_run.sh"))
         .arg(python)
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "-rfEsxX"])
+        // The slowest tests, to keep an eye on the suite's runtime on a loaded machine.
+        .arg("--durations=5")
         .args(files)
         .env("QG_NODE_BIN", env!("CARGO_BIN_EXE_quartic_gait_node"))
         .env("QG_ROS_DOMAIN_ID", DOMAIN)

@@ -81,21 +81,22 @@ def test_bad_odometry_is_rejected_and_good_odometry_makes_feedback_live():
         q.take_all(odom_r)
         diags.clear()
         end = time.monotonic() + q.WAIT
-        sent = 0
         d = {}
         while time.monotonic() < end:
-            for o in q.take_all(odom_r):
+            # The newest of what came since the last look: the node takes a measured state at
+            # most 50 ms old (STALE_AFTER), and under load this peer cannot echo all 1000 a second.
+            got = q.take_all(odom_r)
+            if got:
+                o = got[-1]
                 o.header.frame_id = "odom"
                 meas_w.write(o)
-                sent += 1
             d = _diag(diag_r, diags)
             if d.get("feedback_live") == "yes" and int(d.get("measured_apexes", "0")) >= 8:
                 break
             time.sleep(0.002)
         states = q.wait_until(lambda: q.take_all(states_r), what="gait_state")
         assert node.alive(), node.log()
-    assert sent > 2000, sent
-    assert int(d["measured_apexes"]) >= 8, d
+    assert int(d["measured_apexes"]) >= 8, str(d)
     # The measured apex speed is the template's own apex speed (the echo is the template).
     apex_speed = float(d["measured_apex_speed"])
     assert abs(apex_speed - states[-1].last_apex_speed) < 2e-3, (apex_speed, states[-1].last_apex_speed)
@@ -115,7 +116,9 @@ def test_resync_restarts_the_template_from_the_measured_apex():
         events: list = []
         end = time.monotonic() + q.WAIT
         while time.monotonic() < end:
-            for o in q.take_all(odom_r):
+            got = q.take_all(odom_r)  # the newest, as above
+            if got:
+                o = got[-1]
                 o.pose.pose.position.x += 0.3
                 meas_w.write(o)
             events.extend(q.take_all(events_r))

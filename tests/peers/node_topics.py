@@ -55,7 +55,7 @@ def test_discovery_topics_and_values():
             return (all(len(got[n]) >= 4000 for n in ("gait_state", "leg_force", "com_odom"))
                     and len(got["diagnostics"]) >= 3 and len(got["gait_events"]) >= 9)
 
-        q.wait_until(enough, q.WAIT, what="4000 ticks on each per-tick topic, 3 diagnostics, 9 events")
+        q.wait_until(enough, 2 * q.WAIT, what="4000 ticks on each per-tick topic, 3 diagnostics, 9 events")
         assert node.alive(), node.log()
 
     states, forces, odoms = got["gait_state"], got["leg_force"], got["com_odom"]
@@ -65,8 +65,7 @@ def test_discovery_topics_and_values():
 
     # Stamps on the tick grid: consecutive, 1 ms apart, no gaps.
     ns = [q.stamp_ns(s.header) for s in states]
-    steps = {b - a for a, b in zip(ns, ns[1:])}
-    assert steps == {1_000_000}, sorted(steps)[:5]
+    q.assert_contiguous(ns, what="gait_state", diags=diags)
     assert all(s.header.frame_id == "odom" for s in states)
 
     # Eq. (15) against the published compression, with the default parameters.

@@ -421,17 +421,6 @@ def resend_until(send, poll, timeout: float = 10.0, every: float = 1.0, what: st
             raise AssertionError(f"timed out after {timeout} s waiting for {what}")
 
 
-def collect(reader: DataReader, seconds: float) -> list:
-    """Takes everything the reader receives for `seconds` seconds."""
-    out = []
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        out.extend(take_all(reader))
-        time.sleep(0.02)
-    out.extend(take_all(reader))
-    return out
-
-
 def stamp_s(h: Header) -> float:
     return h.stamp.sec + h.stamp.nanosec * 1e-9
 

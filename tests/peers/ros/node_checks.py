@@ -37,11 +37,16 @@ def header_ns(msg) -> int:
     return st.sec * 1_000_000_000 + st.nanosec
 
 
-def assert_contiguous(ns: list[int], period_ns: int = TICK_NS, what: str = "stamps"):
-    """The node's tick stamps: consecutive ticks `period_ns` apart, none missing or repeated."""
+def assert_contiguous(ns: list[int], period_ns: int = TICK_NS, what: str = "stamps", diags=()):
+    """The node's tick stamps: consecutive ticks `period_ns` apart, none missing or repeated.
+    On failure the message lists the gaps and the node's own drop counters from `diags` (a
+    gap the node did not count was lost between its writer and this reader)."""
     assert len(ns) >= 2, f"{what}: only {len(ns)}"
-    steps = {b - a for a, b in zip(ns, ns[1:])}
-    assert steps == {period_ns}, f"{what}: steps {sorted(steps)[:5]} ns (want {{{period_ns}}})"
+    bad = [(i, b - a) for i, (a, b) in enumerate(zip(ns, ns[1:])) if b - a != period_ns]
+    if bad:
+        drops = [diagnostics_values(d).get("dropped_samples") for d in diags]
+        raise AssertionError(f"{what}: {len(bad)} steps of {len(ns) - 1} not {period_ns} ns, first "
+                             f"(index, step ns) {bad[:5]}; the node's dropped_samples {drops}")
 
 
 def diagnostics_values(d) -> dict[str, str]:

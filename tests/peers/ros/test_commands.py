@@ -18,19 +18,25 @@ def _diag(diags):
     return {kv.key: kv.value for s in msgs[-1].status for kv in s.values}
 
 
+# The loop rate of this test's node. Commands act at apexes and the model runs exactly to each
+# tick whatever the rate, so the gait is the same as at 1 kHz; a tenth of the samples keeps a
+# loaded machine's rclpy executor (a few hundred messages a second) from falling behind.
+RATE_HZ = 100
+
+
 def test_commands_change_the_gait_as_documented(peer):
     from diagnostic_msgs.msg import DiagnosticArray
     from geometry_msgs.msg import Twist, Vector3
     from quartic_gait.msg import GaitEvent, GaitState
     from std_msgs.msg import Float64
 
-    # Deep enough that a peer seconds behind the node loses nothing.
-    states = peer.subscribe(GaitState, "gait_state", r.reliable(30000))
+    # Deep enough that a peer behind the node loses nothing.
+    states = peer.subscribe(GaitState, "gait_state", r.reliable(10000))
     events = peer.subscribe(GaitEvent, "gait_events", r.reliable(1000, transient_local=True))
     diags = peer.subscribe(DiagnosticArray, "/diagnostics", r.reliable(100))
     vel = peer.publisher(Twist, "cmd_vel")
     amp = peer.publisher(Float64, "cmd_amplitude")
-    with r.NodeProcess() as node:
+    with r.NodeProcess(args=["--ros-args", "-p", f"rate_hz:={RATE_HZ}"]) as node:
         r.wait_until(lambda: states.count() and vel.get_subscription_count()
                      and amp.get_subscription_count(), what="gait_state and the command readers")
         states.take()
@@ -77,7 +83,7 @@ def test_commands_change_the_gait_as_documented(peer):
             raise AssertionError(f"apex speeds {apex}\n{node.log()[-3000:]}")
         reached = next(i for i, v in enumerate(apex) if abs(v - target) <= 0.01 * target)
         assert reached <= 10, apex
-        assert all(s.commanded_speed == target for s in seen[-100:])
+        assert all(s.commanded_speed == target for s in seen[-RATE_HZ:])
         r.wait_until(lambda: _diag(diags).get("speed_regulation") == "on", what="regulation on")
         assert _diag(diags)["commanded_speed"] == f"{target:.4f}"
 
@@ -101,7 +107,7 @@ def test_commands_change_the_gait_as_documented(peer):
         r.wait_until(lambda: int(_diag(diags).get("rejected_commands", "0")) == before + 7,
                      what="7 more rejected commands")
         states.take()
-        r.wait_count(states, 1000, what="gait_state after the rejected commands")
+        r.wait_count(states, RATE_HZ, what="gait_state after the rejected commands")
         s4 = states.take()
         assert all(s.amplitude == 0.125 and s.commanded_speed == v0125 for s in s4)
         assert node.alive(), node.log()

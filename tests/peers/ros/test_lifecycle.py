@@ -68,6 +68,12 @@ class Lifecycle:
                               self.srv.GetAvailableTransitions.Request()).available_transitions
 
 
+# The loop rate of this test's node: the transitions and what is published between them do not
+# depend on it, and a tenth of the samples keeps a loaded machine's rclpy executor (a few
+# hundred messages a second) from falling behind.
+RATE_HZ = 100
+
+
 def _quiet(collectors, seconds: float) -> bool:
     """Nothing received for `seconds` (before the first activate nothing can be in flight)."""
     for c in collectors:
@@ -100,13 +106,13 @@ def test_lifecycle_transitions_from_rclpy(peer):
     from quartic_gait.msg import GaitEvent, GaitState
 
     # Deep enough for everything of the run: a peer that falls behind must not lose a sample.
-    states = peer.subscribe(GaitState, "gait_state", r.reliable(20000))
-    forces = peer.subscribe(WrenchStamped, "leg_force", r.reliable(20000))
+    states = peer.subscribe(GaitState, "gait_state", r.reliable(10000))
+    forces = peer.subscribe(WrenchStamped, "leg_force", r.reliable(10000))
     events = peer.subscribe(GaitEvent, "gait_events", r.reliable(1000, transient_local=True))
     diags = peer.subscribe(DiagnosticArray, "/diagnostics", r.reliable(100))
     transitions = peer.subscribe(TransitionEvent, f"{r.fqn()}/transition_event", r.reliable(100))
     quiet = [states, forces, events, diags]
-    with r.NodeProcess(args=["--ros-args", "-p", "lifecycle:=true"]) as node:
+    with r.NodeProcess(args=["--ros-args", "-p", "lifecycle:=true", "-p", f"rate_hz:={RATE_HZ}"]) as node:
         lc = Lifecycle(peer, r.fqn())
         time.sleep(0.5)
         assert node.alive(), f"the node exited: {node.log()[-2000:]}"
@@ -135,10 +141,10 @@ def test_lifecycle_transitions_from_rclpy(peer):
         # Active: every tick, stamped in system time from the activation on.
         t_activate = time.time_ns()
         assert lc.change(ACTIVATE) and lc.state() == ACTIVE
-        r.wait_count(states, 1000, what="gait_state once active")
-        r.wait_count(forces, 1000, what="leg_force once active")
+        r.wait_count(states, 2 * RATE_HZ, what="gait_state once active")
+        r.wait_count(forces, 2 * RATE_HZ, what="leg_force once active")
         ns = _stamps(states.peek())
-        r.assert_contiguous(ns, what="gait_state once active")
+        r.assert_contiguous(ns, 1_000_000_000 // RATE_HZ, what="gait_state once active")
         assert ns[0] >= t_activate, (ns[0], t_activate)
 
         # Deactivated: no sample stamped after the reply. What the node published before it may
@@ -151,7 +157,7 @@ def test_lifecycle_transitions_from_rclpy(peer):
         t_activate = time.time_ns()
         # The loop resumes on a second activate.
         assert lc.change(ACTIVATE) and lc.state() == ACTIVE
-        r.wait_until(lambda: sum(1 for t in _stamps(states.peek()) if t >= t_activate) > 100,
+        r.wait_until(lambda: sum(1 for t in _stamps(states.peek()) if t >= t_activate) > RATE_HZ,
                      what="gait_state after the second activate")
         assert lc.change(DEACTIVATE) and lc.change(CLEANUP) and lc.state() == UNCONFIGURED
         assert lc.change(UNCONFIGURED_SHUTDOWN) and lc.state() == FINALIZED

@@ -42,7 +42,7 @@ def test_list_get_types_describe(peer):
 def test_set_valid_and_invalid_with_reasons(peer):
     from quartic_gait.msg import GaitState
 
-    states = peer.subscribe(GaitState, "gait_state", r.reliable(5000))
+    states = peer.subscribe(GaitState, "gait_state", r.reliable(10))  # the latest values
     with r.NodeProcess() as node:
         p = r.Params(peer)
         p.ready()
@@ -136,7 +136,7 @@ def test_parameters_the_model_cannot_run_are_rejected(peer):
     from geometry_msgs.msg import Twist
     from quartic_gait.msg import GaitState
 
-    states = peer.subscribe(GaitState, "gait_state", r.reliable(5000))
+    states = peer.subscribe(GaitState, "gait_state", r.reliable(10))  # the latest values
     cmd_vel = peer.publisher(Twist, "cmd_vel")
     with r.NodeProcess() as node:
         p = r.Params(peer)
@@ -168,7 +168,7 @@ def r_vec(x):
 def test_world_frame_must_be_a_valid_frame_id(peer):
     from quartic_gait.msg import GaitState
 
-    states = peer.subscribe(GaitState, "gait_state", r.reliable(5000))
+    states = peer.subscribe(GaitState, "gait_state", r.reliable(10))  # the latest values
     with r.NodeProcess() as node:
         p = r.Params(peer)
         p.ready()

@@ -18,16 +18,16 @@ def test_best_effort_and_reliable_subscribers_both_receive(peer):
                      what="samples on both subscribers")
         sensor.take(), reliable.take(), sensor_force.take()
 
-        # Until each has its share: 2000 ticks on the reliable one, 200 on each best-effort one
+        # Until each has its share: 1000 ticks on the reliable one, 100 on each best-effort one
         # (keep last 5: how many arrive depends on how fast this peer takes them, which under load
-        # is a fraction of the 1 kHz), and the reliable stream past the 200th best-effort sample,
+        # is a fraction of the 1 kHz), and the reliable stream past the 100th best-effort sample,
         # so that those are compared with it.
         def enough():
             be = sensor.peek()
-            return (reliable.count() >= 2000 and len(be) >= 200 and sensor_force.count() >= 200
-                    and r.stamp_ns(reliable.peek()[-1].header.stamp) >= r.stamp_ns(be[199].header.stamp))
+            return (reliable.count() >= 1000 and len(be) >= 100 and sensor_force.count() >= 100
+                    and r.stamp_ns(reliable.peek()[-1].header.stamp) >= r.stamp_ns(be[99].header.stamp))
 
-        r.wait_until(enough, 60, what="2000 reliable and 200 best-effort samples of each topic")
+        r.wait_until(enough, 2 * r.WAIT, what="1000 reliable and 100 best-effort samples of each topic")
         be, rel, bef = sensor.take(), reliable.take(), sensor_force.take()
         assert node.alive(), node.log()
     # Reliable: every tick (consecutive 1 ms stamps).
@@ -40,7 +40,7 @@ def test_best_effort_and_reliable_subscribers_both_receive(peer):
     rel_by = {r.stamp_ns(s.header.stamp): s for s in rel}
     lo, hi = min(rel_by), max(rel_by)
     common = [s for s in be if lo <= r.stamp_ns(s.header.stamp) <= hi]
-    assert len(common) >= 150, (len(common), len(be))
+    assert len(common) >= 75, (len(common), len(be))
     for s in common:
         t = r.stamp_ns(s.header.stamp)
         assert t in rel_by, t

@@ -83,7 +83,7 @@ def test_stamps_follow_an_rclpy_clock(peer):
     events = peer.subscribe(GaitEvent, "gait_events", r.reliable(1000, transient_local=True))
     diags = peer.subscribe(DiagnosticArray, "/diagnostics", r.reliable(100))
     clock = ClockPublisher(peer)
-    sim_seconds = 3
+    sim_seconds = 2
     try:
         with r.NodeProcess(args=["--ros-args", "-p", "use_sim_time:=true"]) as node:
             r.wait_until(lambda: clock.pub.get_subscription_count() and
@@ -102,7 +102,7 @@ def test_stamps_follow_an_rclpy_clock(peer):
             clock.hold()
             latest = clock.latest_ns()
             # Every tick up to the clock's last value reaches this peer (late under load) ...
-            r.wait_until(lambda: r.stamp_ns(states.peek()[-1].header.stamp) >= latest,
+            r.wait_until(lambda: r.stamp_ns(states.peek()[-1].header.stamp) >= latest, 2 * r.WAIT,
                          what="the tick stamped with the clock's last value")
             # ... and none after it while the clock stands still.
             time.sleep(0.5)

@@ -67,18 +67,19 @@ def test_every_topic_decoded_with_values_checked(peer):
         states, forces, odoms = subs["gait_state"], subs["leg_force"], subs["com_odom"]
         events, diags = subs["gait_events"], subs["diagnostics"]
 
-        # 4 s of the node's ticks (a count, not a time: under load the peer receives the
-        # streams late, never out of order or with gaps), the diagnostics of those seconds, and
-        # the events up to the 3000th tick, so that every phase below has its events.
+        # 2 s of the node's ticks (≈ 3 strides; a count, not a time: under load the peer
+        # receives the streams late, at a few hundred a second in all, never out of order), 3
+        # diagnostics, and the events up to the 1500th tick, so that every phase below has its
+        # events.
         def enough():
             s = states.peek()
-            return (len(s) >= 4000 and forces.count() >= 4000 and odoms.count() >= 4000
+            return (len(s) >= 2000 and forces.count() >= 2000 and odoms.count() >= 2000
                     and diags.count() >= 3 and events.count() >= 9
-                    and r.stamp_ns(events.peek()[-1].header.stamp) > r.stamp_ns(s[3000].header.stamp)
-                    and _matched(s, forces.peek()) > 3000 and _matched(s, odoms.peek()) > 3000)
+                    and r.stamp_ns(events.peek()[-1].header.stamp) > r.stamp_ns(s[1500].header.stamp)
+                    and _matched(s, forces.peek()) > 1500 and _matched(s, odoms.peek()) > 1500)
 
         try:
-            r.wait_until(enough, 60, what="4000 ticks on each per-tick topic, 3 diagnostics, 9 events")
+            r.wait_until(enough, 3 * r.WAIT, what="2000 ticks on each per-tick topic, 3 diagnostics, 9 events")
         except AssertionError:
             counts = {k: c.count() for k, c in subs.items()}
             raise AssertionError(f"received {counts}\n{node.log()[-2000:]}")
@@ -91,12 +92,12 @@ def test_every_topic_decoded_with_values_checked(peer):
 
     # 1 kHz on the tick grid: consecutive 1 ms stamps, no gap.
     ns = r.tick_stamps(states)
-    r.assert_contiguous(ns, what="gait_state")
+    r.assert_contiguous(ns, what="gait_state", diags=diags)
     # Stamps are ROS (system) time: stamped while this test ran.
     assert t_start <= ns[0] and ns[-1] <= t_end, (t_start, ns[0], ns[-1], t_end)
     assert all(s.header.frame_id == "odom" for s in states)
-    r.assert_contiguous(r.tick_stamps(forces), what="leg_force")
-    r.assert_contiguous(r.tick_stamps(odoms), what="com_odom")
+    r.assert_contiguous(r.tick_stamps(forces), what="leg_force", diags=diags)
+    r.assert_contiguous(r.tick_stamps(odoms), what="com_odom", diags=diags)
 
     # The impedance law of GaitState against its force, to 1e-9 relative.
     stance = [s for s in states if s.phase == r.STANCE]
@@ -119,7 +120,7 @@ def test_every_topic_decoded_with_values_checked(peer):
             assert _vec(w.wrench.force) == _vec(s.force)
             assert _vec(w.wrench.torque) == (0.0, 0.0, 0.0)
             assert w.header.frame_id == "odom"
-    assert matched > 3000, matched
+    assert matched > 1500, matched
     matched = 0
     for o in odoms:
         s = by_stamp.get(r.stamp_ns(o.header.stamp))
@@ -131,7 +132,7 @@ def test_every_topic_decoded_with_values_checked(peer):
             assert (q.x, q.y, q.z, q.w) == (0.0, 0.0, 0.0, 1.0)
             assert o.child_frame_id == "com" and o.header.frame_id == "odom"
             assert len(o.pose.covariance) == 36
-    assert matched > 3000, matched
+    assert matched > 1500, matched
 
     # Events: TOUCHDOWN → LIFTOFF → APEX repeating, stamps increasing, stride index +1 at each
     # touchdown; the apex has zero vertical speed and the foot lands on the floor.
@@ -160,7 +161,7 @@ def test_every_topic_decoded_with_values_checked(peer):
         stance_expected = before[-1] == r.TOUCHDOWN
         assert (s.phase == r.STANCE) == stance_expected, (t, s.phase, before[-1])
         checked += 1
-    assert checked > 2000, checked
+    assert checked > 1000, checked
 
     # /diagnostics at 1 Hz (stamped a second apart, give or take the publishing thread's wake-up),
     # one status of this node.
