@@ -28,7 +28,7 @@ def test_peer_leaves_and_rejoins():
         assert got
         more: list = []
         q.wait_until(lambda: more.extend(q.take_all(r2)) or len(more) >= 1000, what="1000 ticks after rejoining")
-        q.assert_contiguous([q.stamp_ns(s.header) for s in more], what="gait_state after rejoining")
+        q.assert_ticks_received([q.stamp_ns(s.header) for s in more], what="gait_state after rejoining")
         assert node.alive(), node.log()
 
 

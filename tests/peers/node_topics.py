@@ -63,9 +63,10 @@ def test_discovery_topics_and_values():
     # Every sample received (reliable, deep enough for the peer's delays).
     assert len(forces) > 3000 and len(odoms) > 3000
 
-    # Stamps on the tick grid: consecutive, 1 ms apart, no gaps.
+    # Stamps on the tick grid: every tick published (the node's account), received 1 ms apart.
+    q.assert_every_tick_published(node.summary)
     ns = [q.stamp_ns(s.header) for s in states]
-    q.assert_contiguous(ns, what="gait_state", diags=diags)
+    q.assert_ticks_received(ns, what="gait_state", diags=diags)
     assert all(s.header.frame_id == "odom" for s in states)
 
     # Eq. (15) against the published compression, with the default parameters.

@@ -50,7 +50,8 @@ from cyclonedds.util import duration  # noqa: E402
 # Waits and checks on the node's stamps and counters, shared with the rclpy peers
 # (tests/peers/ros/node_checks.py, on PYTHONPATH).
 from node_checks import (WAIT, assert_contiguous, assert_diagnostics_at_1hz,  # noqa: E402,F401
-                         assert_diagnostics_healthy, header_ns, wait_until)
+                         assert_diagnostics_healthy, assert_every_tick_published,
+                         assert_ticks_received, header_ns, wait_until)
 from node_checks import diagnostics_values as diag_values  # noqa: E402,F401
 
 # The default model (RunningParams::marathon) and node parameters.

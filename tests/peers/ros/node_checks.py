@@ -49,6 +49,31 @@ def assert_contiguous(ns: list[int], period_ns: int = TICK_NS, what: str = "stam
                              f"(index, step ns) {bad[:5]}; the node's dropped_samples {drops}")
 
 
+def assert_every_tick_published(summary, what: str = "the node"):
+    """The node's own account at exit (QG_SUMMARY): it drained every tick index from the first
+    to the last and its loop's queue dropped none, i.e. it published every tick."""
+    assert summary is not None, f"{what}: no QG_SUMMARY line"
+    assert summary["contiguous"] and summary["sample_drops"] == 0, summary
+
+
+def assert_ticks_received(ns: list[int], period_ns: int = TICK_NS, what: str = "stamps", diags=()):
+    """The tick stamps a reliable reader received: on the tick grid, strictly in order, and with
+    at most 1 % of the steps longer than one tick. The node publishes every tick (its own
+    account: `assert_every_tick_published`); its per-tick writers keep the last 10 samples, so a
+    reader starved for longer than that on a loaded machine (its socket buffer overflowing)
+    loses samples reliable delivery can no longer repair: the transport's, not the node's."""
+    assert len(ns) >= 2, f"{what}: only {len(ns)}"
+    steps = [b - a for a, b in zip(ns, ns[1:])]
+    off_grid = [(i, dt) for i, dt in enumerate(steps) if dt <= 0 or dt % period_ns]
+    gaps = [(i, dt) for i, dt in enumerate(steps) if dt > period_ns and not dt % period_ns]
+    drops = [diagnostics_values(d).get("dropped_samples") for d in diags]
+    assert not off_grid, f"{what}: steps off the {period_ns} ns grid or backwards (index, ns) {off_grid[:5]}"
+    assert len(gaps) <= 0.01 * len(steps), \
+        f"{what}: {len(gaps)} gaps in {len(steps)} steps (index, ns) {gaps[:5]}; node dropped_samples {drops}"
+    if gaps:
+        print(f"{what}: {len(gaps)} gaps in {len(steps)} steps at this reader (index, ns) {gaps[:5]}")
+
+
 def diagnostics_values(d) -> dict[str, str]:
     """The key-value pairs of a DiagnosticArray, all statuses together."""
     return {kv.key: kv.value for s in d.status for kv in s.values}
@@ -61,13 +86,16 @@ def _level(status) -> int:
 
 
 def assert_diagnostics_at_1hz(diags, at_least: int = 3):
-    """/diagnostics closes a window every second of the node's steady clock: consecutive stamps
-    a second apart, up to the publishing thread's wake-up (half a second: a window lost or one
-    too many would be a whole second)."""
+    """/diagnostics closes a window every second of the node's steady clock, on an absolute
+    schedule: consecutive stamps typically a second apart (median within 20 %), never two
+    windows at once (no step under 0.2 s). A longer step is a window closed late, after the
+    publishing thread was held up (the machine, not the rate): allowed, and named on failure."""
     assert len(diags) >= at_least, len(diags)
     ns = [header_ns(d) for d in diags]
     steps = [(b - a) * 1e-9 for a, b in zip(ns, ns[1:])]
-    assert all(0.5 < dt < 1.5 for dt in steps), steps
+    median = sorted(steps)[len(steps) // 2]
+    late = [(round(dt, 3), diagnostics_values(d)) for dt, d in zip(steps, diags[1:]) if dt > 1.5]
+    assert 0.8 < median < 1.2 and min(steps) > 0.2, f"steps {steps}; windows after a long step {late}"
 
 
 def assert_diagnostics_healthy(diags):

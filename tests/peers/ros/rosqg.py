@@ -28,7 +28,8 @@ from pathlib import Path
 from node_name import NAMESPACE, NODE_NAME, fqn, logger_name  # noqa: E402,F401
 # Waits and checks on the node's stamps and counters, shared with the Cyclone peers.
 from node_checks import (WAIT, assert_contiguous, assert_diagnostics_at_1hz,  # noqa: E402,F401
-                         assert_diagnostics_healthy, header_ns, wait_until)
+                         assert_diagnostics_healthy, assert_every_tick_published,
+                         assert_ticks_received, header_ns, wait_until)
 from node_checks import diagnostics_values as diag_values  # noqa: E402,F401
 
 ROOT = Path(__file__).resolve().parents[3]

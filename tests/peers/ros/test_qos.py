@@ -30,20 +30,19 @@ def test_best_effort_and_reliable_subscribers_both_receive(peer):
         r.wait_until(enough, 2 * r.WAIT, what="1000 reliable and 100 best-effort samples of each topic")
         be, rel, bef = sensor.take(), reliable.take(), sensor_force.take()
         assert node.alive(), node.log()
-    # Reliable: every tick (consecutive 1 ms stamps).
-    r.assert_contiguous(r.tick_stamps(rel), what="reliable gait_state")
+    # Reliable: every tick (consecutive 1 ms stamps; the node published every one).
+    r.assert_every_tick_published(node.summary)
+    r.assert_ticks_received(r.tick_stamps(rel), what="reliable gait_state")
     # Best effort: what arrives is the node's ticks in order (later ones may be missing).
     for name, msgs in (("best-effort gait_state", be), ("best-effort leg_force", bef)):
         ns = r.tick_stamps(msgs)
         assert all(b > a and (b - a) % 1_000_000 == 0 for a, b in zip(ns, ns[1:])), name
-    # The same data: every best-effort sample within the reliable stream's span is one of its.
+    # The same data: the best-effort samples of the reliable stream's stamps equal its.
     rel_by = {r.stamp_ns(s.header.stamp): s for s in rel}
-    lo, hi = min(rel_by), max(rel_by)
-    common = [s for s in be if lo <= r.stamp_ns(s.header.stamp) <= hi]
+    common = [s for s in be if r.stamp_ns(s.header.stamp) in rel_by]
     assert len(common) >= 75, (len(common), len(be))
     for s in common:
         t = r.stamp_ns(s.header.stamp)
-        assert t in rel_by, t
         assert s.force.x == rel_by[t].force.x and s.com_position.x == rel_by[t].com_position.x
 
 

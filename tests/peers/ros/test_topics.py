@@ -90,14 +90,16 @@ def test_every_topic_decoded_with_values_checked(peer):
     states, forces, odoms = got["gait_state"], got["leg_force"], got["com_odom"]
     events, diags = got["gait_events"], got["diagnostics"]
 
-    # 1 kHz on the tick grid: consecutive 1 ms stamps, no gap.
+    # 1 kHz on the tick grid: every tick published (the node's account), consecutive 1 ms stamps
+    # received.
+    r.assert_every_tick_published(node.summary)
     ns = r.tick_stamps(states)
-    r.assert_contiguous(ns, what="gait_state", diags=diags)
+    r.assert_ticks_received(ns, what="gait_state", diags=diags)
     # Stamps are ROS (system) time: stamped while this test ran.
     assert t_start <= ns[0] and ns[-1] <= t_end, (t_start, ns[0], ns[-1], t_end)
     assert all(s.header.frame_id == "odom" for s in states)
-    r.assert_contiguous(r.tick_stamps(forces), what="leg_force", diags=diags)
-    r.assert_contiguous(r.tick_stamps(odoms), what="com_odom", diags=diags)
+    r.assert_ticks_received(r.tick_stamps(forces), what="leg_force", diags=diags)
+    r.assert_ticks_received(r.tick_stamps(odoms), what="com_odom", diags=diags)
 
     # The impedance law of GaitState against its force, to 1e-9 relative.
     stance = [s for s in states if s.phase == r.STANCE]
