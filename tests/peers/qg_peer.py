@@ -394,14 +394,17 @@ class Peer:
         self.dp = None
 
 
-def take_all(reader: DataReader, n: int = 10000) -> list:
+def take_all(reader: DataReader, n: int = 10000, rounds: int = 4) -> list:
+    """What the reader holds: takes of up to `n` until one comes back short, at most `rounds`
+    (more than any reader's depth here). Bounded: on a loaded machine samples can arrive about
+    as fast as this peer decodes them, and "until empty" then takes minutes."""
     out = []
-    while True:
+    for _ in range(rounds):
         got = reader.take(N=n)
-        got = [s for s in got if hasattr(s, "__dataclass_fields__")]
-        if not got:
-            return out
-        out.extend(got)
+        out.extend(s for s in got if hasattr(s, "__dataclass_fields__"))
+        if len(got) < n:
+            break
+    return out
 
 
 def resend_until(send, poll, timeout: float = 10.0, every: float = 1.0, what: str = "reply"):
