@@ -69,29 +69,34 @@ def test_bad_odometry_is_rejected_and_good_odometry_makes_feedback_live():
             raise AssertionError(f"diagnostics: {_diag(diag_r, diags)}\n{node.log()}")
         assert d["feedback"] == "speed" and d["feedback_live"] == "no", d
         assert d["measured_rejected"] == "6", d
-        logs = q.collect(rosout_r, 0.5)
-        assert any("rejected measured_odom" in m.msg for m in logs), [m.msg for m in logs]
+        logs: list = []
+        try:
+            q.wait_until(lambda: logs.extend(q.take_all(rosout_r)) or
+                         any("rejected measured_odom" in m.msg for m in logs), what="the warning on /rosout")
+        except AssertionError:
+            raise AssertionError([m.msg for m in logs])
 
         # Now a good robot: the template's own centre of mass, echoed back until the node reports
-        # live feedback and 8 measured apexes (bounded: 10 s).
+        # live feedback and 8 measured apexes (≈ 6 s; bounded).
         q.take_all(odom_r)
         diags.clear()
-        end = time.monotonic() + 10.0
-        sent = 0
+        end = time.monotonic() + q.WAIT
         d = {}
         while time.monotonic() < end:
-            for o in q.take_all(odom_r):
+            # The newest of what came since the last look: the node takes a measured state at
+            # most 50 ms old (STALE_AFTER), and under load this peer cannot echo all 1000 a second.
+            got = q.take_all(odom_r)
+            if got:
+                o = got[-1]
                 o.header.frame_id = "odom"
                 meas_w.write(o)
-                sent += 1
             d = _diag(diag_r, diags)
             if d.get("feedback_live") == "yes" and int(d.get("measured_apexes", "0")) >= 8:
                 break
             time.sleep(0.002)
-        states = q.collect(states_r, 0.3)
+        states = q.wait_until(lambda: q.take_all(states_r), what="gait_state")
         assert node.alive(), node.log()
-    assert sent > 2000, sent
-    assert int(d["measured_apexes"]) >= 8, d
+    assert int(d["measured_apexes"]) >= 8, str(d)
     # The measured apex speed is the template's own apex speed (the echo is the template).
     apex_speed = float(d["measured_apex_speed"])
     assert abs(apex_speed - states[-1].last_apex_speed) < 2e-3, (apex_speed, states[-1].last_apex_speed)
@@ -107,13 +112,19 @@ def test_resync_restarts_the_template_from_the_measured_apex():
     with q.NodeProcess(args=["--ros-args", "-p", "feedback:=resync"]) as node:
         q.wait_until(lambda: odom_r.take(N=1), 20, what="first com_odom")
         q.wait_until(lambda: meas_w.get_matched_subscriptions(), 20, what="measured_odom reader")
-        end = time.monotonic() + 3.0
+        # Echoed until the node has resynced 4 times (≈ 4 strides, 3 s; bounded).
+        events: list = []
+        end = time.monotonic() + q.WAIT
         while time.monotonic() < end:
-            for o in q.take_all(odom_r):
+            got = q.take_all(odom_r)  # the newest, as above
+            if got:
+                o = got[-1]
                 o.pose.pose.position.x += 0.3
                 meas_w.write(o)
+            events.extend(q.take_all(events_r))
+            if sum(1 for e in events if e.kind == q.RESYNC) >= 4 and events[-1].kind != q.RESYNC:
+                break
             time.sleep(0.002)
-        events = q.collect(events_r, 0.2)
         assert node.alive(), node.log()
     resyncs = [e for e in events if e.kind == q.RESYNC]
     assert len(resyncs) >= 4, [e.kind for e in events]

@@ -47,6 +47,13 @@ from cyclonedds.sub import DataReader  # noqa: E402
 from cyclonedds.topic import Topic  # noqa: E402
 from cyclonedds.util import duration  # noqa: E402
 
+# Waits and checks on the node's stamps and counters, shared with the rclpy peers
+# (tests/peers/ros/node_checks.py, on PYTHONPATH).
+from node_checks import (WAIT, assert_contiguous, assert_diagnostics_at_1hz,  # noqa: E402,F401
+                         assert_diagnostics_healthy, assert_every_tick_published,
+                         assert_ticks_received, header_ns, wait_until)
+from node_checks import diagnostics_values as diag_values  # noqa: E402,F401
+
 # The default model (RunningParams::marathon) and node parameters.
 MASS, LEG, STIFFNESS, EPSILON, DELTA, MU, GRAVITY = 55.17, 1.0, 9824.0, 5.0, 0.1219, 0.493, 9.81
 OMEGA = math.sqrt(STIFFNESS / MASS)
@@ -363,9 +370,9 @@ def qos_reliable(depth: int = 10, transient_local: bool = False) -> Qos:
 
 # Topics the node publishes: name → (type, QoS of our reader).
 PUBLISHED = {
-    "leg_force": (WrenchStamped, lambda: qos_reliable(2000)),
-    "com_odom": (Odometry, lambda: qos_reliable(2000)),
-    "gait_state": (GaitState, lambda: qos_reliable(2000)),
+    "leg_force": (WrenchStamped, lambda: qos_reliable(20000)),
+    "com_odom": (Odometry, lambda: qos_reliable(20000)),
+    "gait_state": (GaitState, lambda: qos_reliable(20000)),
     "gait_events": (GaitEvent, lambda: qos_reliable(1000, transient_local=True)),
     "diagnostics": (DiagnosticArray, lambda: qos_reliable(10)),
 }
@@ -395,25 +402,17 @@ class Peer:
         self.dp = None
 
 
-def take_all(reader: DataReader, n: int = 10000) -> list:
+def take_all(reader: DataReader, n: int = 10000, rounds: int = 4) -> list:
+    """What the reader holds: takes of up to `n` until one comes back short, at most `rounds`
+    (more than any reader's depth here). Bounded: on a loaded machine samples can arrive about
+    as fast as this peer decodes them, and "until empty" then takes minutes."""
     out = []
-    while True:
+    for _ in range(rounds):
         got = reader.take(N=n)
-        got = [s for s in got if hasattr(s, "__dataclass_fields__")]
-        if not got:
-            return out
-        out.extend(got)
-
-
-def wait_until(pred, timeout: float, step: float = 0.05, what: str = "condition"):
-    """Polls `pred` until it returns a truthy value or `timeout` seconds pass (bounded)."""
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        v = pred()
-        if v:
-            return v
-        time.sleep(step)
-    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+        out.extend(s for s in got if hasattr(s, "__dataclass_fields__"))
+        if len(got) < n:
+            break
+    return out
 
 
 def resend_until(send, poll, timeout: float = 10.0, every: float = 1.0, what: str = "reply"):
@@ -434,27 +433,12 @@ def resend_until(send, poll, timeout: float = 10.0, every: float = 1.0, what: st
             raise AssertionError(f"timed out after {timeout} s waiting for {what}")
 
 
-def collect(reader: DataReader, seconds: float) -> list:
-    """Takes everything the reader receives for `seconds` seconds."""
-    out = []
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        out.extend(take_all(reader))
-        time.sleep(0.02)
-    out.extend(take_all(reader))
-    return out
-
-
 def stamp_s(h: Header) -> float:
     return h.stamp.sec + h.stamp.nanosec * 1e-9
 
 
 def stamp_ns(h: Header) -> int:
     return h.stamp.sec * 1_000_000_000 + h.stamp.nanosec
-
-
-def diag_values(d: DiagnosticArray) -> dict[str, str]:
-    return {kv.key: kv.value for s in d.status for kv in s.values}
 
 
 def node_binary() -> str:
