@@ -28,20 +28,25 @@ fn report(what: &str, mut ns: Vec<u64>) {
     );
 }
 
+/// Times `tick(t_k)` for t_k = k ms, k = 1..=TICKS (ns each).
+fn time_ticks(mut tick: impl FnMut(f64)) -> Vec<u64> {
+    let mut ns = Vec::with_capacity(TICKS);
+    for k in 1..=TICKS {
+        let t0 = Instant::now();
+        tick(k as f64 * 1e-3);
+        ns.push(t0.elapsed().as_nanos() as u64);
+    }
+    ns
+}
+
 fn planar() -> Vec<u64> {
     let mut sim = common::marathon_sim();
     let mut events = EventBuffer::<16>::default();
-    let mut ns = Vec::with_capacity(TICKS);
-    for k in 1..=TICKS {
+    time_ticks(|t| {
         events.clear();
-        let t0 = Instant::now();
-        sim.advance_to(k as f64 * 1e-3, &mut events)
-            .expect("advance");
-        let s = std::hint::black_box(sim.sample());
-        ns.push(t0.elapsed().as_nanos() as u64);
-        std::hint::black_box(s);
-    }
-    ns
+        sim.advance_to(t, &mut events).expect("advance");
+        std::hint::black_box(sim.sample());
+    })
 }
 
 fn spatial(steering: f64) -> Vec<u64> {
@@ -56,17 +61,11 @@ fn spatial(steering: f64) -> Vec<u64> {
     )
     .expect("sim");
     let mut events = EventBuffer::<16, SpatialEvent>::default();
-    let mut ns = Vec::with_capacity(TICKS);
-    for k in 1..=TICKS {
+    time_ticks(|t| {
         events.clear();
-        let t0 = Instant::now();
-        sim.advance_to(k as f64 * 1e-3, &mut events)
-            .expect("advance");
-        let s = std::hint::black_box(sim.sample());
-        ns.push(t0.elapsed().as_nanos() as u64);
-        std::hint::black_box(s);
-    }
-    ns
+        sim.advance_to(t, &mut events).expect("advance");
+        std::hint::black_box(sim.sample());
+    })
 }
 
 fn main() {

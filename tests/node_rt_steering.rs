@@ -10,8 +10,7 @@ use quartic_gait::analysis::regulation::SpeedController;
 use quartic_gait::analysis::spatial::{FRICTION_COEFFICIENT, HeadingController};
 use quartic_gait::model::running::RunningParams;
 use quartic_gait::rt::{
-    Capacities, EventRecord, ResetPoint, RtCore, RtIo, SteeringCommand, Target, TickRecord,
-    rt_pair,
+    Capacities, EventRecord, ResetPoint, RtCore, RtIo, Target, TickRecord, TurnCommand, rt_pair,
 };
 use quartic_gait::sim::EventKind;
 
@@ -32,7 +31,7 @@ fn steered(speed: f64, yaw_rate: f64, side_slip: f64, steer: bool) -> (RtCore, R
     };
     let (core, mut io) = rt_pair(start, speed, RATE, caps).expect("core");
     let mut target = Target::regulated(ctl);
-    target.steering = SteeringCommand {
+    target.steering = TurnCommand {
         yaw_rate,
         side_slip,
         controller: steer.then(|| {
@@ -98,7 +97,11 @@ fn a_yaw_rate_command_makes_the_loop_run_its_circle() {
     // apex speed within 2 % of 5.0 m/s.
     let (mut core, mut io) = steered(5.0, 0.5, 0.0, true);
     let (ticks, apexes) = run(&mut core, &mut io, 45.0);
-    assert!(ticks.iter().all(|t| t.sample.x.iter().all(|v| v.is_finite())));
+    assert!(
+        ticks
+            .iter()
+            .all(|t| t.sample.x.iter().all(|v| v.is_finite()))
+    );
     let h = headings(&apexes);
     let start = 25;
     let t0 = apexes[start].event.t;
@@ -160,7 +163,7 @@ fn a_zero_command_holds_the_heading_and_a_new_one_continues_from_it() {
     let hc = HeadingController::new(&p, 5.46, FRICTION_COEFFICIENT, 0.0, 0.0).unwrap();
     let ctl = SpeedController::new(&p, 5.46).unwrap();
     let mut turn = Target::regulated(ctl);
-    turn.steering = SteeringCommand {
+    turn.steering = TurnCommand {
         yaw_rate: 0.3,
         side_slip: 0.0,
         controller: Some(hc),
@@ -177,9 +180,19 @@ fn a_zero_command_holds_the_heading_and_a_new_one_continues_from_it() {
     let settled = h
         .iter()
         .position(|x| (x - reference).abs() < 5f64.to_radians());
-    eprintln!("ψ_ref {reference}; heading after the turn: {:?}", &h[..h.len().min(8)]);
-    assert!(settled.is_some_and(|k| k <= 15), "settled at stride {settled:?}");
-    assert!((h[h.len() - 1] - reference).abs() < 0.01, "holds {}", h[h.len() - 1]);
+    eprintln!(
+        "ψ_ref {reference}; heading after the turn: {:?}",
+        &h[..h.len().min(8)]
+    );
+    assert!(
+        settled.is_some_and(|k| k <= 15),
+        "settled at stride {settled:?}"
+    );
+    assert!(
+        (h[h.len() - 1] - reference).abs() < 0.01,
+        "holds {}",
+        h[h.len() - 1]
+    );
 }
 
 #[test]
@@ -206,10 +219,18 @@ fn a_side_slip_turns_the_path_and_keeps_the_base() {
     let (ticks, apexes) = run(&mut core, &mut io, 10.0);
     let h = headings(&apexes);
     let last_h = h[h.len() - 1];
-    eprintln!("reference {} faults {}", ticks.last().unwrap().steering.reference, quartic_gait::rt::RtStats::get(&io.stats.faults));
+    eprintln!(
+        "reference {} faults {}",
+        ticks.last().unwrap().steering.reference,
+        quartic_gait::rt::RtStats::get(&io.stats.faults)
+    );
     assert!((last_h - beta).abs() < 1e-6, "path heading {h:?}");
     let last = ticks.last().unwrap();
-    assert!(last.steering.heading.abs() < 1e-6, "{}", last.steering.heading);
+    assert!(
+        last.steering.heading.abs() < 1e-6,
+        "{}",
+        last.steering.heading
+    );
     assert_eq!(last.steering.side_slip, beta);
     let stamp = quartic_gait::ros::msg::builtin_interfaces::Time::default();
     let (_, odom, state) =
@@ -217,7 +238,10 @@ fn a_side_slip_turns_the_path_and_keeps_the_base() {
     let v = odom.twist.twist.linear;
     let speed = last.sample.x[3].hypot(last.sample.x[4]);
     let (s, c) = (beta - last.steering.heading).sin_cos();
-    assert!((v.x - speed * c).abs() < 1e-9 && (v.y - speed * s).abs() < 1e-9, "{v:?}");
+    assert!(
+        (v.x - speed * c).abs() < 1e-9 && (v.y - speed * s).abs() < 1e-9,
+        "{v:?}"
+    );
     let q = odom.pose.pose.orientation;
     assert!((2.0 * q.z.atan2(q.w) - last.steering.heading).abs() < 1e-12);
     assert!(state.heading == last.steering.heading && state.side_slip == beta);
@@ -233,6 +257,10 @@ fn the_loop_allocates_nothing_while_it_steers() {
         while io.samples.pop().is_ok() {}
         while io.events.pop().is_ok() {}
     }
-    assert_eq!(allocations() - before, 0, "allocations in the steering loop");
+    assert_eq!(
+        allocations() - before,
+        0,
+        "allocations in the steering loop"
+    );
     assert!(quartic_gait::rt::RtStats::get(&io.stats.steered_strides) > 50);
 }

@@ -86,13 +86,13 @@ pub struct Target {
     /// What the loop does with the robot's measured state.
     pub feedback: FeedbackSettings,
     /// The commanded turn and the heading law that follows it.
-    pub steering: SteeringCommand,
+    pub steering: TurnCommand,
 }
 
 /// The commanded turn (`cmd_vel.angular.z`, and the side-slip of `linear.y`) and the
 /// stride-to-stride heading controller that follows it.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct SteeringCommand {
+pub struct TurnCommand {
     /// Commanded yaw rate ψ̇ (rad/s), within the steering map's limit.
     pub yaw_rate: f64,
     /// Commanded side-slip β = atan2(`linear.y`, `linear.x`) (rad): the template travels along
@@ -113,7 +113,7 @@ impl Target {
             commanded_speed,
             controller: None,
             feedback: FeedbackSettings::default(),
-            steering: SteeringCommand::default(),
+            steering: TurnCommand::default(),
         }
     }
 
@@ -125,7 +125,7 @@ impl Target {
             commanded_speed: controller.commanded(),
             controller: Some(controller),
             feedback: FeedbackSettings::default(),
-            steering: SteeringCommand::default(),
+            steering: TurnCommand::default(),
         }
     }
 }

@@ -11,8 +11,8 @@ use std::sync::Arc;
 
 use crate::analysis::regulation::SpeedController;
 use crate::integrate::Tolerance;
-use crate::model::running::RunningParams;
 use crate::math::Vec3;
+use crate::model::running::RunningParams;
 use crate::model::running::spatial::LegPlacement;
 use crate::sim::{EventKind, EventSink, SimError, SpatialEvent, SpatialSim};
 

@@ -32,8 +32,7 @@ mod thread;
 
 pub use self::clock::{Clock, SimClock, SimClockFeed, SteadyClock};
 pub use self::command::{
-    Rejection, ResetPoint, SpeedLimits, SteeringCommand, Target, check_amplitude,
-    check_speed,
+    Rejection, ResetPoint, SpeedLimits, Target, TurnCommand, check_amplitude, check_speed,
 };
 pub use self::core::{Capacities, MAX_CATCH_UP, RtCore, RtIo, rt_pair};
 pub use self::feedback::{FeedbackMode, FeedbackSettings, MeasuredState};

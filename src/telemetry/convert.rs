@@ -2,6 +2,8 @@
 //! world frame (REP-103: x forward, y left, z up). `com_odom` and `/tf` carry the template's
 //! base heading as a yaw, and `com_odom`'s twist is in that child frame (nav_msgs/Odometry).
 
+use crate::math::Vec3;
+use crate::model::running::spatial::{heading, position, velocity};
 use crate::ros::msg::builtin_interfaces::Time;
 use crate::ros::msg::geometry_msgs::{
     Point, Pose, PoseWithCovariance, Quaternion, Transform, TransformStamped, Twist,
@@ -12,8 +14,6 @@ use crate::ros::msg::quartic_gait::{GaitEvent, GaitState};
 use crate::ros::msg::std_msgs::Header;
 use crate::ros::msg::tf2_msgs::TFMessage;
 use crate::rt::{EventRecord, TickRecord};
-use crate::math::Vec3;
-use crate::model::running::spatial::{heading, position, velocity};
 use crate::sim::{EventKind, Phase};
 
 /// Child frame of `com_odom` and `/tf`.

@@ -128,10 +128,14 @@ pub fn measured_state(
     };
     // A unit quaternion, to the precision a float32 producer keeps.
     let norm = (q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w).sqrt();
-    range("|orientation|", norm, 1.0 - ORIENTATION_TOLERANCE, 1.0 + ORIENTATION_TOLERANCE)?;
-    let rotation = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
-        q.w, q.x, q.y, q.z,
-    ));
+    range(
+        "|orientation|",
+        norm,
+        1.0 - ORIENTATION_TOLERANCE,
+        1.0 + ORIENTATION_TOLERANCE,
+    )?;
+    let rotation =
+        nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q.w, q.x, q.y, q.z));
     let v = rotation * nalgebra::Vector3::new(vc.x, vc.y, vc.z);
     range("x", p.x, -MAX_POSITION, MAX_POSITION)?;
     range("y", p.y, -MAX_POSITION, MAX_POSITION)?;
@@ -199,7 +203,10 @@ mod tests {
         m.pose.pose.orientation.w = h.cos();
         m.pose.pose.position.y = -3.0;
         let s = measured_state(&m, "odom", &origin, 1_000_000_000, 1.0, None).unwrap();
-        assert!(s.xdot.abs() < 1e-12 && (s.ydot - 5.0).abs() < 1e-12, "{s:?}");
+        assert!(
+            s.xdot.abs() < 1e-12 && (s.ydot - 5.0).abs() < 1e-12,
+            "{s:?}"
+        );
         assert!((s.zdot + 0.2).abs() < 1e-12 && s.y == -3.0);
         // Not a rotation: refused.
         m.pose.pose.orientation.w = 0.0;

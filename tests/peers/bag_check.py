@@ -30,7 +30,8 @@ DIAG_KEYS = [
     'rate_hz_target', 'rate_hz_achieved', 'jitter_p50_us', 'jitter_p99_us', 'jitter_max_us',
     'compute_p50_us', 'compute_p99_us', 'overruns', 'dropped_samples', 'dropped_events',
     'rejected_commands', 'faults', 'commanded_speed', 'actual_speed', 'speed_regulation',
-    'regulated_strides', 'publish_errors',
+    'regulated_strides', 'publish_errors', 'clipped_commands', 'commanded_yaw_rate', 'heading',
+    'steered_strides', 'steering_clipped',
 ]
 
 

@@ -123,9 +123,11 @@ def _regulate(args: list[str], start_speed: float, target: float, max_strides: i
         except AssertionError:
             raise AssertionError(f"{[s.last_apex_speed for s in states[::100]]}\n{node.log()}")
         diags: list = []
+        # /diagnostics is 1 Hz: the first window that has counted the three regulated apexes.
         d = q.wait_until(lambda: (lambda v: v if v.get("speed_regulation") == "on"
-                                  and v.get("commanded_speed") == f"{target:.4f}" else None)(
-            _latest_diag(diag_r, diags)), what="diagnostics with regulation on")
+                                  and v.get("commanded_speed") == f"{target:.4f}"
+                                  and int(v.get("regulated_strides", "0")) >= 3 else None)(
+            _latest_diag(diag_r, diags)), what="diagnostics with regulation on and 3 regulated strides")
         # cmd_amplitude turns regulation off: δ fixed again from the next apex.
         amp_w.write(q.Float64(0.125))
         off: list = []

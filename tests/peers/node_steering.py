@@ -32,6 +32,17 @@ def _twist(vx, vy=0.0, wz=0.0):
     return q.Twist(q.Vector3(vx, vy, 0.0), q.Vector3(0.0, 0.0, wz))
 
 
+def _logs_until(reader, text, timeout, what):
+    """Takes /rosout records until one contains `text` (bounded); returns them all."""
+    out: list = []
+
+    def step():
+        out.extend(q.take_all(reader))
+        return out if any(text in log.msg for log in out) else None
+
+    return q.wait_until(step, timeout, what=what)
+
+
 def _states_until(reader, pred, timeout, what):
     """Takes gait_state samples until `pred(samples)` holds (bounded); returns them all."""
     out: list = []
@@ -81,9 +92,8 @@ def test_a_twist_steers_the_template_and_bad_turns_are_clipped_or_rejected():
         clipped = _states_until(states_r, lambda s: 0.3 < s[-1].yaw_rate < 5.0, 20, "the clipped yaw rate")
         limit = clipped[-1].yaw_rate
         assert 0.4 < limit < 2.0, limit
-        logs = q.collect(rosout_r, 0.5)
+        _logs_until(rosout_r, "clipped cmd_vel", 10, "the clip warned on /rosout")
         assert node.alive(), node.log()
-    assert any("clipped cmd_vel" in log.msg for log in logs), [log.msg for log in logs]
     numbers = [v for s in states + clipped for v in (s.heading, s.yaw_rate, s.steering_offset,
                                                      s.com_position.y, s.force.y, s.leg_direction.y)]
     assert all(math.isfinite(v) for v in numbers)
@@ -104,9 +114,8 @@ def test_planar_mode_rejects_a_turn_and_stays_in_its_plane():
         _wait_diag(diag_r, lambda d: d["rejected_commands"] == "2", 20, "both turns rejected")
         vel_w.write(_twist(5.0))
         states = _states_until(states_r, lambda s: s[-1].commanded_speed == 5.0, 30, "5.0 m/s followed")
-        logs = q.collect(rosout_r, 0.5)
+        _logs_until(rosout_r, "planar:=true", 10, "the planar rejection warned on /rosout")
         assert node.alive(), node.log()
-    assert any("planar" in log.msg and "rejected" in log.msg for log in logs), [log.msg for log in logs]
     for s in states:
         assert (s.com_position.y, s.com_velocity.y, s.foot_position.y, s.force.y) == (0.0, 0.0, 0.0, 0.0)
         assert (s.heading, s.yaw_rate, s.steering_offset) == (0.0, 0.0, 0.0)

@@ -88,19 +88,27 @@ impl Ballistic {
     pub fn touchdown_time(&self, params: &RunningParams, floor: f64) -> Result<f64, FlightFailure> {
         let t_a = self.apex_time().unwrap_or(self.t0);
         let h = |t: f64| touchdown_guard(params, &self.state_at(t), floor);
-        let h_a = h(t_a);
-        if !h_a.is_finite() {
-            return Err(FlightFailure::NonFinite);
-        }
-        if h_a <= 0.0 {
-            return Err(FlightFailure::NoClearance {
-                t: t_a,
-                foot_height: h_a,
-            });
-        }
-        // Beyond t_a the foot falls at least as fast as the body: h(t) ≤ h_a − g(t − t_a)²/2.
-        let t_b = t_a + (2.0 * h_a / self.gravity).sqrt() * (1.0 + 1e-9) + 1e-12;
-        let root = brent(h, t_a, t_b, h_a, h(t_b)).ok_or(FlightFailure::NonFinite)?;
-        Ok(root.hi)
+        descent_root(h, t_a, self.gravity)
     }
+}
+
+/// The time the foot height `h` reaches zero after the descent begins at `t_a`, for a foot that
+/// falls at least as fast as a body in free fall under `gravity` (so the root is unique and lies
+/// within the free-fall time from h(t_a)); Brent's method to machine precision. Both the planar
+/// and the spatial flight find their touchdown this way.
+pub fn descent_root(h: impl Fn(f64) -> f64, t_a: f64, gravity: f64) -> Result<f64, FlightFailure> {
+    let h_a = h(t_a);
+    if !h_a.is_finite() {
+        return Err(FlightFailure::NonFinite);
+    }
+    if h_a <= 0.0 {
+        return Err(FlightFailure::NoClearance {
+            t: t_a,
+            foot_height: h_a,
+        });
+    }
+    // Beyond t_a the foot falls at least as fast as the body: h(t) ≤ h_a − g(t − t_a)²/2.
+    let t_b = t_a + (2.0 * h_a / gravity).sqrt() * (1.0 + 1e-9) + 1e-12;
+    let root = brent(&h, t_a, t_b, h_a, h(t_b)).ok_or(FlightFailure::NonFinite)?;
+    Ok(root.hi)
 }

@@ -18,7 +18,8 @@ pub mod spatial;
 mod stance;
 
 pub use flight::{
-    Ballistic, FlightFailure, touchdown_angle, touchdown_guard, vbla_direction, vbla_foot_point,
+    Ballistic, FlightFailure, descent_root, touchdown_angle, touchdown_guard, vbla_direction,
+    vbla_foot_point,
 };
 pub use params::{PARAMETER_NAMES, RunningParams};
 pub use stance::{

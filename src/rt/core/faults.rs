@@ -4,10 +4,10 @@
 
 use super::{RtCore, push_event};
 use crate::integrate::Tolerance;
-use crate::rt::records::{EventRecord, Fault};
-use crate::rt::stats::RtStats;
 use crate::math::Vec3;
 use crate::model::running::spatial::LegPlacement;
+use crate::rt::records::{EventRecord, Fault};
+use crate::rt::stats::RtStats;
 use crate::sim::{EventKind, SpatialEvent, SpatialSim};
 
 impl RtCore {

@@ -12,7 +12,7 @@
 use super::RtCore;
 use crate::analysis::spatial::HeadingController;
 use crate::model::running::spatial::LegPlacement;
-use crate::rt::command::SteeringCommand;
+use crate::rt::command::TurnCommand;
 use crate::rt::feedback::MeasuredApex;
 use crate::rt::records::SteeringState;
 use crate::rt::stats::RtStats;
@@ -43,7 +43,7 @@ fn unwrap_near(near: f64, a: f64) -> f64 {
 impl RtCore {
     /// A new steering command from the target, from the loop's time on: the reference goes on
     /// from where it was, moved by the change of the side-slip.
-    pub(super) fn command_steering(&mut self, command: SteeringCommand) {
+    pub(super) fn command_steering(&mut self, command: TurnCommand) {
         let t = self.sim.t();
         let heading = self.sim.heading();
         let st = &mut self.steering;
@@ -163,9 +163,7 @@ impl RtCore {
         if base.is_finite() {
             st.published = unwrap_near(st.published, base);
         }
-        let reference = st
-            .controller
-            .map_or(f64::NAN, |c| c.reference(sample.t).0);
+        let reference = st.controller.map_or(f64::NAN, |c| c.reference(sample.t).0);
         SteeringState {
             yaw_rate: st.yaw_rate,
             side_slip: st.side_slip,

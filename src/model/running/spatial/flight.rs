@@ -3,9 +3,8 @@
 
 use super::placement::LegPlacement;
 use super::stance::velocity;
-use crate::math::roots::brent;
 use crate::math::{Vec3, Vector};
-use crate::model::running::{FlightFailure, RunningParams};
+use crate::model::running::{FlightFailure, RunningParams, descent_root};
 
 /// A ballistic arc from (t0, x0) in space: m·p̈ = −m·g·ẑ, eq. (14).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -59,20 +58,7 @@ impl Ballistic3 {
     ) -> Result<f64, FlightFailure> {
         let t_a = self.apex_time().unwrap_or(self.t0);
         let h = |t: f64| self.foot_point(params, placement, t).z - floor;
-        let h_a = h(t_a);
-        if !h_a.is_finite() {
-            return Err(FlightFailure::NonFinite);
-        }
-        if h_a <= 0.0 {
-            return Err(FlightFailure::NoClearance {
-                t: t_a,
-                foot_height: h_a,
-            });
-        }
-        // Beyond t_a the foot falls at least as fast as the body: h(t) ≤ h_a − g(t − t_a)²/2.
-        let t_b = t_a + (2.0 * h_a / self.gravity).sqrt() * (1.0 + 1e-9) + 1e-12;
-        let root = brent(h, t_a, t_b, h_a, h(t_b)).ok_or(FlightFailure::NonFinite)?;
-        Ok(root.hi)
+        descent_root(h, t_a, self.gravity)
     }
 }
 
