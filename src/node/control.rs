@@ -217,7 +217,7 @@ impl Commands {
             self.rejections.clip(
                 "cmd_vel",
                 &format!(
-                    "angular.z = {angular_z} rad/s is beyond what the template can turn at {speed} m/s (the friction cone μ_f = 0.8); following {followed:.4} rad/s"
+                    "angular.z = {angular_z} rad/s is beyond the steering limit at {speed} m/s (`quartic_gait steering-map`); following {followed:.4} rad/s"
                 ),
             );
         }

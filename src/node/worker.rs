@@ -13,7 +13,7 @@ use super::control::{Control, Job};
 use super::lock;
 use super::log::{Logger, Rejections};
 use crate::analysis::regulation::SpeedController;
-use crate::analysis::spatial::{FRICTION_COEFFICIENT, HeadingController};
+use crate::analysis::spatial::{FRICTION_COEFFICIENT, HeadingController, LimitReason};
 use crate::rt::{ResetPoint, Target};
 
 /// Starts the worker; it stops within 100 ms of `stop` and hands its queue back.
@@ -68,10 +68,15 @@ fn heading_job(
             let (followed, clipped) = c.set_heading_controller(hc);
             let asked = c.yaw_rate_request;
             drop(c);
+            let why = match hc.limit().reason {
+                LimitReason::FrictionCone => "the friction cone",
+                LimitReason::Unstable => "the last stable steady turn",
+                LimitReason::NoTurningGait => "the last steady turn",
+            };
             log.log(
                 LogLevel::Info,
                 &format!(
-                    "heading control at {speed:.3} m/s: up to {:.3} rad/s (steering offset ≤ {:.4} rad, friction cone μ_f = {FRICTION_COEFFICIENT})",
+                    "heading control at {speed:.3} m/s: up to {:.3} rad/s (steering offset ≤ {:.4} rad; the limit is {why}, friction cone μ_f = {FRICTION_COEFFICIENT})",
                     hc.max_yaw_rate(),
                     hc.limit().gait.steering,
                 ),
