@@ -1,6 +1,6 @@
 //! How the running simulator fails ([`SimError`]).
 
-use super::running::MAX_EVENTS_PER_ADVANCE;
+use super::driver::MAX_EVENTS_PER_ADVANCE;
 use crate::integrate::IntegrateError;
 use crate::model::ModelError;
 

@@ -6,6 +6,7 @@
 //!   stance integration with its run-time FMA dispatch (`stance_dispatch.rs`).
 //! - [`SpatialSim`], the same model in three dimensions, steered by its leg placement
 //!   (`spatial.rs`), with its events, records and samples (`spatial_records.rs`).
+//! - `driver.rs`: the real-time and offline loops, once for both running simulators.
 //! - [`hop::HopSim`], the hop-in-place model's simulator.
 //!
 //! # Examples
@@ -64,6 +65,7 @@
 //! # Ok::<(), quartic_gait::sim::SimError>(())
 //! ```
 
+mod driver;
 mod error;
 mod events;
 pub mod hop;

@@ -14,6 +14,7 @@
 //! the same private state. What it emits and records is in `events.rs` and `records.rs`, the
 //! stance integration in `stance_dispatch.rs`.
 
+use super::driver;
 use super::events::EventQueue;
 use super::stance_dispatch::{StanceRun, advance_stance};
 use super::{ApexState, Event, EventKind, EventSink, Phase, Sample, SimError, StanceRecord};
@@ -29,8 +30,6 @@ use crate::model::running::{
 
 /// Integrator steps allowed per call of [`RunningSim::next_event`].
 pub(super) const MAX_STEPS_PER_CALL: usize = 100_000;
-/// Events allowed inside one [`RunningSim::advance_to`] call before it reports a failure.
-pub(super) const MAX_EVENTS_PER_ADVANCE: usize = 64;
 /// A stance longer than this many natural periods 2π/ω never lifts off (α ≥ A: no flight).
 const MAX_STANCE_PERIODS: f64 = 20.0;
 
@@ -469,42 +468,13 @@ impl RunningSim {
         t_target: f64,
         events: &mut impl EventSink,
     ) -> Result<(), SimError> {
-        for _ in 0..MAX_EVENTS_PER_ADVANCE {
-            if self.t >= t_target {
-                return Ok(());
-            }
-            if let Some(e) = self.next_event(t_target)? {
-                events.push(e);
-                if e.kind == EventKind::Fall {
-                    return Ok(());
-                }
-            }
-        }
-        if self.t >= t_target {
-            Ok(())
-        } else {
-            Err(SimError::TooManyEvents { t: t_target })
-        }
+        driver::advance_to(self, t_target, events)
     }
 
     /// Offline mode: runs to the next apex, pushing the events on the way.
     pub fn next_apex(&mut self, events: &mut impl EventSink) -> Result<ApexState, SimError> {
-        // A stride has at most a handful of events; the bound only stops a chattering contact.
-        for _ in 0..1024 {
-            match self.next_event(f64::INFINITY)? {
-                Some(e) if e.kind == EventKind::Apex => {
-                    events.push(e);
-                    return Ok(self.apex_state());
-                }
-                Some(e) if e.kind == EventKind::Fall => {
-                    events.push(e);
-                    return Err(SimError::Fallen { t: e.t });
-                }
-                Some(e) => events.push(e),
-                None => {}
-            }
-        }
-        Err(SimError::TooManyEvents { t: self.t })
+        driver::run_to_apex(self, events)?;
+        Ok(self.apex_state())
     }
 
     /// The current state as an apex record (meaningful right after an apex event).
@@ -529,5 +499,18 @@ impl RunningSim {
         0.5 * p.mass * (self.x[1] * self.x[1] + self.x[3] * self.x[3])
             + p.mass * p.gravity * self.x[2]
             + 0.5 * p.stiffness * s.compression * s.compression
+    }
+}
+
+impl driver::EventStepper for RunningSim {
+    type Event = Event;
+    fn now(&self) -> f64 {
+        self.t
+    }
+    fn step_event(&mut self, t_limit: f64) -> Result<Option<Event>, SimError> {
+        self.next_event(t_limit)
+    }
+    fn kind_and_time(e: &Event) -> (EventKind, f64) {
+        (e.kind, e.t)
     }
 }

@@ -8,6 +8,7 @@
 //! placement ([`LegPlacement`], the steering offset φ) is an input that takes effect at the
 //! coming touchdown. Nothing here allocates after construction.
 
+use super::driver;
 use super::events::EventQueue;
 use super::spatial_records::wrap_angle;
 use super::{
@@ -27,8 +28,6 @@ use crate::model::running::{FlightFailure, RunningParams};
 
 /// Integrator steps allowed per stance call.
 const MAX_STEPS_PER_CALL: usize = 100_000;
-/// Events allowed inside one [`SpatialSim::advance_to`] call.
-const MAX_EVENTS_PER_ADVANCE: usize = 64;
 /// A stance longer than this many natural periods 2π/ω never lifts off.
 const MAX_STANCE_PERIODS: f64 = 20.0;
 
@@ -462,28 +461,13 @@ impl SpatialSim {
     }
 
     /// Real-time mode: advances exactly to `t_target`, pushing every event on the way with its
-    /// exact time. After a `Fall` event it stops there and returns `Ok`.
+    /// exact time. After a `Fall` event it stops there and returns `Ok` (the state is at the fall).
     pub fn advance_to(
         &mut self,
         t_target: f64,
         events: &mut impl EventSink<SpatialEvent>,
     ) -> Result<(), SimError> {
-        for _ in 0..MAX_EVENTS_PER_ADVANCE {
-            if self.t >= t_target {
-                return Ok(());
-            }
-            if let Some(e) = self.next_event(t_target)? {
-                events.push(e);
-                if e.kind == EventKind::Fall {
-                    return Ok(());
-                }
-            }
-        }
-        if self.t >= t_target {
-            Ok(())
-        } else {
-            Err(SimError::TooManyEvents { t: t_target })
-        }
+        driver::advance_to(self, t_target, events)
     }
 
     /// Offline mode: runs to the next apex, pushing the events on the way.
@@ -491,22 +475,8 @@ impl SpatialSim {
         &mut self,
         events: &mut impl EventSink<SpatialEvent>,
     ) -> Result<SpatialApex, SimError> {
-        // A stride has at most a handful of events; the bound only stops a chattering contact.
-        for _ in 0..1024 {
-            match self.next_event(f64::INFINITY)? {
-                Some(e) if e.kind == EventKind::Apex => {
-                    events.push(e);
-                    return Ok(self.apex_state());
-                }
-                Some(e) if e.kind == EventKind::Fall => {
-                    events.push(e);
-                    return Err(SimError::Fallen { t: e.t });
-                }
-                Some(e) => events.push(e),
-                None => {}
-            }
-        }
-        Err(SimError::TooManyEvents { t: self.t })
+        driver::run_to_apex(self, events)?;
+        Ok(self.apex_state())
     }
 
     /// The current state as an apex record (meaningful right after an apex event).
@@ -537,4 +507,17 @@ impl SpatialSim {
 /// The angle equal to `a` modulo 2π that is nearest to `reference`.
 fn unwrap_near(reference: f64, a: f64) -> f64 {
     reference + wrap_angle(a - reference)
+}
+
+impl driver::EventStepper for SpatialSim {
+    type Event = SpatialEvent;
+    fn now(&self) -> f64 {
+        self.t
+    }
+    fn step_event(&mut self, t_limit: f64) -> Result<Option<SpatialEvent>, SimError> {
+        self.next_event(t_limit)
+    }
+    fn kind_and_time(e: &SpatialEvent) -> (EventKind, f64) {
+        (e.kind, e.t)
+    }
 }
