@@ -185,15 +185,19 @@ class RosIO:
     def publish_clock(self, ns: int):
         self.clock_pub.publish(self.clock_w.pack(ns))
 
-    def publish_cmd_vel(self, v: float):
+    def publish_cmd_vel(self, v: float, vy: float = 0.0, wz: float = 0.0):
+        """cmd_vel: (v, vy) the velocity in the template's base frame, wz its yaw rate."""
         self.twist_msg.linear.x = float(v)
+        self.twist_msg.linear.y = float(vy)
+        self.twist_msg.angular.z = float(wz)
         self.cmd_pub.publish(self.twist_msg)
 
-    def publish_odom(self, ns: int, frame: str, x: float, z: float, vx: float, vz: float):
+    def publish_odom(self, ns: int, frame: str, x: float, z: float, vx: float, vz: float,
+                     y: float = 0.0, vy: float = 0.0):
         w = self.odom_w.get(frame)
         if w is None:
             w = self.odom_w[frame] = OdometryWriter(frame, "com")
-        self.odom_pub.publish(w.pack(ns, x, z, vx, vz))
+        self.odom_pub.publish(w.pack(ns, x, z, vx, vz, y, vy))
 
     def wait_for_node(self, timeout: float):
         """Discovery, bounded: the node reads /clock, measured_odom, cmd_vel and writes

@@ -53,8 +53,9 @@ class ClockWriter:
 
 class OdometryWriter:
     """nav_msgs/msg/Odometry with fixed frames; ``pack`` fills the stamp, the CoM position
-    (x, z) and velocity (ẋ, ż); y, the orientation (identity), the angular velocity and the
-    covariances (0: unknown) stay as built."""
+    (x, y, z) and velocity (ẋ, ẏ, ż; y and ẏ are 0 for the planar robot); the orientation
+    (identity: the child frame's axes are the world's, so the twist is in world axes), the
+    angular velocity and the covariances (0: unknown) stay as built."""
 
     def __init__(self, frame_id: str, child_frame_id: str = "com"):
         b = _Buf()
@@ -69,25 +70,25 @@ class OdometryWriter:
         b.put("36d", *([0.0] * 36))                    # twist.covariance
         self.buf = bytearray(ENCAPSULATION) + b.b
 
-    def pack(self, ns: int, x: float, z: float, vx: float, vz: float) -> bytes:
+    def pack(self, ns: int, x: float, z: float, vx: float, vz: float, y: float = 0.0,
+             vy: float = 0.0) -> bytes:
         buf = self.buf
         struct.pack_into("<iI", buf, 4 + self.o_stamp, ns // 1_000_000_000, ns % 1_000_000_000)
-        struct.pack_into("<d", buf, 4 + self.o_pos, x)
-        struct.pack_into("<d", buf, 4 + self.o_pos + 16, z)
-        struct.pack_into("<d", buf, 4 + self.o_lin, vx)
-        struct.pack_into("<d", buf, 4 + self.o_lin + 16, vz)
+        struct.pack_into("<ddd", buf, 4 + self.o_pos, x, y, z)
+        struct.pack_into("<ddd", buf, 4 + self.o_lin, vx, vy, vz)
         return bytes(buf)
 
 
-# quartic_gait/msg/GaitState after its header: uint8 phase, uint64 stride_index, then 26
-# float64 in this order (msg/GaitState.msg).
+# quartic_gait/msg/GaitState after its header: uint8 phase, uint64 stride_index, then 34
+# float64 in this order (msg/GaitState.msg; leg_dir_* is leg_direction).
 GAIT_STATE_FLOATS = (
     "com_x", "com_y", "com_z", "vel_x", "vel_y", "vel_z", "foot_x", "foot_y", "foot_z",
     "leg_length", "compression", "compression_rate", "force_x", "force_y", "force_z",
     "rest_length", "stiffness", "damping", "amplitude", "energy_regulation",
     "damping_coefficient", "vbla_mu", "gravity", "commanded_speed", "last_apex_speed",
-    "robot_amplitude")
-_GS = struct.Struct("<26d")
+    "robot_amplitude", "heading", "yaw_rate", "side_slip", "steering_offset",
+    "robot_steering_offset", "leg_dir_x", "leg_dir_y", "leg_dir_z")
+_GS = struct.Struct(f"<{len(GAIT_STATE_FLOATS)}d")
 
 
 class GaitStateView:

@@ -5,11 +5,21 @@ Starts the project's node (the release binary) with simulated time, runs ``ancho
 against it for a scenario, and writes the report (JSON) and optionally a figure and an MCAP bag
 of every topic::
 
-    run_anchor.py --sim-seconds S [--control impedance|force] [--feedback none|speed|resync]
-                  [--cmd-vel T:V ...] [--push T:IMPULSE ...] [--step X:H ...]
+    run_anchor.py [--robot monopod|monopod3d] --sim-seconds S [--control impedance|force]
+                  [--feedback none|speed|resync]
+                  [--cmd-vel T:VX[:VY[:WZ]] ...] [--push T:IX[:IY] ...] [--step X:H ...]
                   [--inject-bad-odom T:DURATION[:KIND] ...] [--realtime-factor R]
-                  --report OUT.json [--bag DIR] [--figure OUT.png]
+                  [--bad-twist T:KIND[:DURATION] ...] [--start-speed V]
+                  --report OUT.json [--bag DIR] [--figure OUT.png] [--animation OUT.gif]
                   [--node-bin PATH] [--node-param NAME:=VALUE ...] [--domain-id N]
+
+``--robot monopod`` (the default) is the planar monopod (``anchor_node.py``); ``monopod3d`` the
+free 3-D monopod that turns (``anchor_node3d.py``): its ``--cmd-vel`` takes the whole Twist
+(VX, VY in the template's base frame, WZ its yaw rate; ``T:V`` is ``T:V:0:0``), its ``--push``
+a world-frame impulse (IX, IY), ``--bad-twist`` sends NaN / infinite / out-of-limit Twists, and
+each stride of its report adds ``x``, ``y``, ``heading``, ``commanded_yaw_rate`` and
+``roll_max_deg``; ``--figure`` is then a top view and the heading against time, and
+``--animation`` renders the robot (MuJoCo's offscreen renderer, else a stick figure).
 
 Everything runs in a private network namespace with only loopback (the script re-executes
 itself under ``tests/netns_run.sh``; without namespaces, that script falls back to
@@ -75,6 +85,15 @@ def parse_args(argv):
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     add_scenario_args(ap)
+    ap.add_argument("--robot", choices=("monopod", "monopod3d"), default="monopod")
+    ap.add_argument("--bad-twist", nargs="*", default=[], metavar="T:KIND[:DURATION]",
+                    help="monopod3d: Twists with a NaN speed (nan), an infinite yaw rate (inf) "
+                         "or a 5 rad/s yaw rate (limit) every 10 ms for DURATION s (0.05)")
+    ap.add_argument("--start-speed", type=float, default=None, metavar="V",
+                    help="start the template on the limit cycle of V m/s (sets the node's "
+                         "amplitude from `quartic_gait speed-regulate`; default 5.46)")
+    ap.add_argument("--animation", metavar="OUT.gif",
+                    help="monopod3d: a 6 s animation of the robot from the first command")
     ap.add_argument("--feedback", choices=("none", "speed", "resync"), default=None,
                     help="the node's feedback mode (default: speed; resync in force mode)")
     ap.add_argument("--report", required=True, metavar="OUT.json")
@@ -150,6 +169,8 @@ def stop_process(p: subprocess.Popen, grace: float = 5.0) -> int | None:
 def node_command(a, feedback: str) -> tuple[list[str], dict]:
     """The node's command line and its parameters (``--node-param`` overrides the defaults)."""
     params = dict(DEFAULT_NODE_PARAMS, feedback=feedback)
+    if a.start_speed is not None:
+        params["amplitude"] = f"{start_amplitude(a, params):.8f}"
     if a.control == "force":
         params.update(FORCE_NODE_PARAMS)
     for item in a.node_param:
@@ -161,6 +182,86 @@ def node_command(a, feedback: str) -> tuple[list[str], dict]:
     for k, v in params.items():
         cmd += ["-p", f"{k}:={v}"]
     return cmd, params
+
+
+def start_amplitude(a, params: dict) -> float:
+    """δ of the template's limit cycle at ``--start-speed`` with the run's parameters, from the
+    project's CLI beside the node binary (``quartic_gait speed-regulate``)."""
+    cli = os.path.join(os.path.dirname(a.node_bin), "quartic_gait")
+    cmd = [cli, "speed-regulate", "--target-speed", str(a.start_speed), "--json"]
+    for k in ("energy_regulation", "vbla_mu", "mass", "stiffness", "leg_length", "gravity"):
+        if k in params:
+            cmd += ["-p", f"{k}:={params[k]}"]
+    for item in a.node_param:
+        k, _, v = item.partition(":=")
+        if k in ("energy_regulation", "vbla_mu", "mass", "stiffness", "leg_length", "gravity"):
+            cmd += ["-p", f"{k}:={v}"]
+    try:
+        out = subprocess.run(cmd, capture_output=True, text=True, check=True, timeout=60)
+    except (OSError, subprocess.SubprocessError) as e:
+        raise SystemExit(f"run_anchor: --start-speed needs {cli} (cargo build --release): {e}")
+    return float(json.loads(out.stdout)["amplitude"])
+
+
+def parse_twists(items) -> list[tuple[float, float, float, float]]:
+    """``T:VX[:VY[:WZ]]`` → (T, VX, VY, WZ)."""
+    out = []
+    for it in items or []:
+        f = [float(x) for x in it.split(":")]
+        if not 2 <= len(f) <= 4:
+            raise SystemExit(f"--cmd-vel wants T:VX[:VY[:WZ]], got {it!r}")
+        out.append((f[0], f[1], f[2] if len(f) > 2 else 0.0, f[3] if len(f) > 3 else 0.0))
+    return out
+
+
+def parse_pushes3(items) -> list[tuple[float, float, float]]:
+    """``T:IX[:IY]`` → (T, IX, IY)."""
+    out = []
+    for it in items or []:
+        f = [float(x) for x in it.split(":")]
+        if len(f) not in (2, 3):
+            raise SystemExit(f"--push wants T:IX[:IY], got {it!r}")
+        out.append((f[0], f[1], f[2] if len(f) > 2 else 0.0))
+    return out
+
+
+def parse_bad_twists(items) -> list[tuple[float, str, float]]:
+    from anchor_node3d import BAD_TWIST_KINDS
+
+    out = []
+    for it in items or []:
+        parts = it.split(":")
+        if len(parts) not in (2, 3) or parts[1] not in BAD_TWIST_KINDS:
+            raise SystemExit(f"--bad-twist wants T:KIND[:DURATION], KIND one of "
+                             f"{'|'.join(BAD_TWIST_KINDS)}; got {it!r}")
+        out.append((float(parts[0]), parts[1], float(parts[2]) if len(parts) > 2 else 0.05))
+    return out
+
+
+def config3d_from_args(a):
+    import anchor_node3d
+
+    return anchor_node3d.AnchorConfig3D(
+        sim_seconds=a.sim_seconds, control=a.control, cmd_vel=parse_twists(a.cmd_vel),
+        pushes=parse_pushes3(a.push), bad_twists=parse_bad_twists(a.bad_twist),
+        realtime_factor=a.realtime_factor, max_lag=a.max_lag, world_frame=a.world_frame,
+        domain_id=a.domain_id, qpos_every=0.05 if a.animation else 0.0)
+
+
+def check_planar_args(a):
+    """The planar robot's scenario options in their planar form (a clear error otherwise)."""
+    for it in a.cmd_vel:
+        if len(it.split(":")) > 2:
+            f = parse_twists([it])[0]
+            if f[2] != 0.0 or f[3] != 0.0:
+                raise SystemExit(f"run_anchor: --cmd-vel {it}: the planar monopod runs straight;"
+                                 " use --robot monopod3d for linear.y or angular.z")
+    for it in a.push:
+        if len(it.split(":")) > 2:
+            raise SystemExit(f"run_anchor: --push {it}: the planar monopod takes T:IMPULSE")
+    if a.bad_twist or a.animation:
+        raise SystemExit("run_anchor: --bad-twist and --animation are for --robot monopod3d")
+    a.cmd_vel = [":".join(it.split(":")[:2]) for it in a.cmd_vel]
 
 
 def build_report(a, feedback: str, node_cmd, raw: dict, node_info: dict) -> dict:
@@ -263,7 +364,16 @@ def inner(a) -> int:
         print(f"run_anchor: node binary {a.node_bin} not found (cargo build --release, or "
               "--node-bin PATH)", file=sys.stderr)
         return 2
-    cfg = anchor_node.config_from_args(a)
+    three_d = a.robot == "monopod3d"
+    if three_d:
+        if a.step or a.inject_bad_odom:
+            raise SystemExit("run_anchor: --step and --inject-bad-odom are for the planar robot")
+        cfg3 = config3d_from_args(a)
+    else:
+        check_planar_args(a)
+    # The ROS endpoints' configuration (the 3-D run reads leg_force, com_odom and /rosout too).
+    cfg = anchor_node.AnchorConfig(domain_id=a.domain_id, check_outputs=True) if three_d \
+        else anchor_node.config_from_args(a)
     out_dir = os.path.dirname(os.path.abspath(a.report))
     os.makedirs(out_dir, exist_ok=True)
     node_log = os.path.splitext(os.path.abspath(a.report))[0] + ".node.log"
@@ -307,7 +417,11 @@ def inner(a) -> int:
                     io.wait_for_node(cfg.startup_timeout)
                     io.wait_for_reader("anchor_bag_recorder", BAG_TOPICS, 60.0)
                 cpu0, ncpu0 = time.process_time(), process_cpu_seconds(node.pid)
-                raw = anchor_node.run(cfg, io=io, log=log)
+                if three_d:
+                    import anchor_node3d
+                    raw = anchor_node3d.run3d(cfg3, io=io, log=log)
+                else:
+                    raw = anchor_node.run(cfg, io=io, log=log)
                 cpu["anchor_s"] = time.process_time() - cpu0
                 n1 = process_cpu_seconds(node.pid)
                 cpu["node_s"] = (n1 - ncpu0) if n1 is not None and ncpu0 is not None else None
@@ -339,6 +453,8 @@ def inner(a) -> int:
         return rc or 2
     if raw["error"] is not None and rc == 0:
         rc = 2
+    if three_d:
+        return finish3d(a, feedback, node_cmd, raw, node_info, cpu, t_start, rc)
     report, rtrace, ttrace = build_report(a, feedback, node_cmd, raw, node_info)
     report["wall_seconds_total"] = time.monotonic() - t_start
     # CPU time over the run (all threads): what the two processes cost per simulated second.
@@ -358,6 +474,43 @@ def inner(a) -> int:
         print_summary(report)
         print(f"run_anchor: report {a.report}" + (f", figure {a.figure}" if a.figure else "")
               + (f", bag {a.bag}" if a.bag else ""))
+    return rc
+
+
+def finish3d(a, feedback, node_cmd, raw, node_info, cpu, t_start, rc) -> int:
+    """The 3-D run's report, figure, trace and animation."""
+    import numpy as np
+
+    import anchor_report3d as rep3
+
+    report = rep3.build_report3d(raw, dict(robot=a.robot, control=a.control, feedback=feedback,
+                                           node_command=node_cmd, max_lag_s=a.max_lag),
+                                 node_info)
+    report["wall_seconds_total"] = time.monotonic() - t_start
+    sim = max(raw["sim_seconds"], 1e-9)
+    report["cpu"] = dict(cpu, anchor_s_per_sim_s=cpu.get("anchor_s", 0.0) / sim,
+                         node_s_per_sim_s=(cpu["node_s"] / sim) if cpu.get("node_s") is not None
+                         else None)
+    with open(a.report, "w") as f:
+        json.dump(_finite(report), f, indent=1, allow_nan=False, default=_json_default)
+    if a.trace:
+        np.savez_compressed(a.trace, robot=raw["robot_trace"], template=raw["template_trace"],
+                            events=np.asarray(raw["events"], dtype=float))
+    if a.figure:
+        rep3.figure3d(a.figure, report, raw["template_trace"])
+    if a.animation and raw["qpos"]:
+        from offline_trial3d import _render_mujoco
+        t0 = next((c[0] for c in raw["commands"] if c[0] > 0.0), 0.0)
+        frames = raw["qpos"][int(t0 / 0.05):int(t0 / 0.05) + 120]
+        try:
+            _render_mujoco(a.animation, frames, 20)
+            report["animation"] = "MuJoCo offscreen renderer"
+        except Exception as e:  # noqa: BLE001 - any renderer failure: say so, keep the report
+            report["animation"] = f"not rendered: {type(e).__name__}: {e}"
+        print(f"run_anchor: animation {a.animation}: {report['animation']}")
+    if not a.quiet:
+        rep3.print_summary3d(report)
+        print(f"run_anchor: report {a.report}" + (f", figure {a.figure}" if a.figure else ""))
     return rc
 
 

@@ -211,15 +211,16 @@ def test_cdr_gait_state_parse():
     """The fixed-layout parser against a hand-built CDR GaitState (any frame_id length)."""
     import struct
     for frame in ("odom", "w", "world_frame_x"):
-        vals = [0.5 + i for i in range(26)]
+        vals = [0.5 + i for i in range(len(cdr.GAIT_STATE_FLOATS))]
         raw = frame.encode() + b"\x00"
         body = struct.pack("<iII", 12, 345, len(raw)) + raw
         body += b"\x01"                                 # phase
         body += b"\x00" * ((-len(body)) % 8)            # align uint64
-        body += struct.pack("<Q", 77) + struct.pack("<26d", *vals)
+        body += struct.pack("<Q", 77) + struct.pack(f"<{len(vals)}d", *vals)
         v = cdr.parse_gait_state(cdr.ENCAPSULATION + body)
         assert (v.stamp_ns, v.frame_id, v.phase, v.stride_index) == (12_000_000_345, frame, 1, 77)
         assert v.floats == tuple(vals) and v.amplitude == vals[18] and v.robot_amplitude == vals[25]
+        assert v.robot_steering_offset == vals[30] and v.leg_dir_z == vals[33]
 
 
 def test_cdr_matches_rclpy():
@@ -233,11 +234,11 @@ def test_cdr_matches_rclpy():
     except ImportError as e:
         pytest.skip(f"ROS message types not importable: {e}")
     m = ser.deserialize_message(cdr.OdometryWriter("odom").pack(123_456_789_012, 1.5, 0.9, 5.4,
-                                                                -0.3), Odometry)
+                                                                -0.3, y=-2.5, vy=0.7), Odometry)
     assert (m.header.stamp.sec, m.header.stamp.nanosec, m.header.frame_id, m.child_frame_id) == \
         (123, 456_789_012, "odom", "com")
     p, q, v = m.pose.pose.position, m.pose.pose.orientation, m.twist.twist.linear
-    assert (p.x, p.y, p.z, q.w, v.x, v.y, v.z) == (1.5, 0.0, 0.9, 1.0, 5.4, 0.0, -0.3)
+    assert (p.x, p.y, p.z, q.w, v.x, v.y, v.z) == (1.5, -2.5, 0.9, 1.0, 5.4, 0.7, -0.3)
     assert not any(m.pose.covariance) and not any(m.twist.covariance)
     c = ser.deserialize_message(cdr.ClockWriter().pack(5_000_000_001), Clock)
     assert (c.clock.sec, c.clock.nanosec) == (5, 1)
@@ -246,7 +247,9 @@ def test_cdr_matches_rclpy():
     g.phase, g.stride_index = 1, 42
     g.com_position.z, g.force.x, g.amplitude, g.last_apex_speed = 0.92, -3.0, 0.1215, 5.46
     g.robot_amplitude = 0.1301
+    g.heading, g.robot_steering_offset, g.leg_direction.y = 6.5, -0.21, 0.125
     v = cdr.parse_gait_state(ser.serialize_message(g))
     assert (v.stamp_ns, v.frame_id, v.phase, v.stride_index) == (7_000_000_009, "odom", 1, 42)
     assert (v.com_z, v.force_x, v.amplitude, v.last_apex_speed) == (0.92, -3.0, 0.1215, 5.46)
     assert v.robot_amplitude == 0.1301
+    assert (v.heading, v.robot_steering_offset, v.leg_dir_y) == (6.5, -0.21, 0.125)
