@@ -80,13 +80,14 @@ float64 robot_amplitude
 # the left). The template runs in 3-D; cmd_vel's angular.z sets yaw_rate, its linear.y (with
 # linear.x) the side-slip.
 #
-# Anchoring in 3-D: in flight, place the leg along the VBLA direction o of the robot's own CoM
-# velocity (above), turned about z by -robot_steering_offset (a positive offset puts the foot
-# right of the path, and the stance force turns the body left):
-#   d = Rz(-robot_steering_offset) * o / |o|,   foot = com + rest_length * d
-# Take robot_steering_offset at your own touchdown with robot_amplitude, and hold both through
-# the stance.
-
+# Anchoring in 3-D: in flight, place the leg along the VBLA direction o_hat of the robot's own
+# CoM velocity (above), leaned by robot_steering_offset phi about the robot's horizontal
+# direction of travel h_hat: with o_hat = a*h_hat + o_z*z_hat and r_hat = h_hat x z_hat (right of
+# the path),
+#   d = a*h_hat + o_z*cos(phi)*z_hat - o_z*sin(phi)*r_hat,   foot = com + rest_length * d
+# (the leg keeps its sagittal angle; phi > 0 puts the foot right of the path, and the stance
+# force turns the body left). Take robot_steering_offset at your own touchdown with
+# robot_amplitude, and hold both through the stance.
 # The template's base heading psi [rad]: the yaw of com_odom's child frame, equal to the
 # direction of the template's horizontal velocity minus the commanded side-slip (unwrapped:
 # continuous through turns).

@@ -1,8 +1,12 @@
-//! The MuJoCo monopod runs on the built `quartic_gait_node` through ROS 2 (issue 13, phase 2):
-//! a shortened scenario of `examples/anchor_mujoco/run_anchor.py` (36 s of sim time at the
-//! marathon gait, a `cmd_vel` step 5.46 → 5.0 m/s at 12 s, a 15 N·s push at the first apex
-//! after 24 s), impedance control with `feedback: speed`, and the example's unit tests
-//! (`test_anchor.py`, pytest).
+//! The MuJoCo monopods run on the built `quartic_gait_node` through ROS 2 (issue 13, phase 2;
+//! issue 17 §3): shortened scenarios of `examples/anchor_mujoco/run_anchor.py`, impedance control
+//! with `feedback: speed`, and the example's unit tests (`test_anchor.py`, pytest):
+//! - the planar monopod: 36 s of sim time at the marathon gait, a `cmd_vel` step 5.46 → 5.0 m/s
+//!   at 12 s, a 15 N·s push at the first apex after 24 s;
+//! - the 3-D monopod (`--robot monopod3d`): 32 s at 5.0 m/s, one full circle at 0.5 rad/s (10 m)
+//!   commanded with `angular.z`, a 15 N·s sideways push on the straight line after it, and bad
+//!   Twists (a NaN speed, a yaw rate beyond the template's limit) that the node must reject or
+//!   clip.
 //!
 //! The run is in lock-step on the node's `/clock` (the anchor owns simulated time and runs as
 //! fast as both processes can go, `--realtime-factor 0`), so nothing here depends on how loaded
@@ -234,6 +238,158 @@ fn monopod_runs_on_the_node_through_ros2() {
         100.0 * err(last)
     );
     // The node never published a non-finite value and kept running.
+    for (k, v) in r["outputs"]["non_finite"].as_object().expect("non_finite") {
+        assert_eq!(v.as_u64(), Some(0), "non-finite values on {k}");
+    }
+    assert_eq!(r["node"]["alive_at_end"], true, "{}", r["node"]["log_tail"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The 3-D scenario: the turn from `TURN_T` for one circle, then straight; the push; bad Twists.
+const SIM3_SECONDS: f64 = 32.0;
+const TURN_T: f64 = 3.0;
+const YAW_RATE: f64 = 0.5;
+const PUSH3_T: f64 = 20.0;
+const NAN_T: f64 = 17.0;
+const LIMIT_T: f64 = 27.0;
+/// The node's yaw-rate ramp (rad/s², `analysis::spatial::heading`): the circle of the ramped
+/// command starts half the ramp's duration after the command.
+const YAW_ACCEL: f64 = 1.0;
+
+#[test]
+fn monopod3d_turns_on_the_node_through_ros2() {
+    let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let Some(env) = ros_env() else { return };
+    let dir = std::env::temp_dir().join(format!("qg_anchor3d_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let report = dir.join("report.json");
+    let circle = 2.0 * std::f64::consts::PI / YAW_RATE;
+    let end_turn = TURN_T + circle;
+    let started = std::time::Instant::now();
+    let status = Command::new("timeout")
+        .args(["-k", "10", "1200"])
+        .arg(&env.python)
+        .arg(format!("{ROOT}/{EXAMPLE}/run_anchor.py"))
+        .args(["--robot", "monopod3d", "--start-speed", "5.0"])
+        .args(["--sim-seconds", &SIM3_SECONDS.to_string()])
+        .args(["--control", "impedance", "--feedback", "speed"])
+        .args([
+            "--cmd-vel",
+            "0:5.0",
+            &format!("{TURN_T}:5.0:0:{YAW_RATE}"),
+            &format!("{end_turn:.4}:5.0:0:0"),
+        ])
+        .args(["--push", &format!("{PUSH3_T}:0:15")])
+        .args([
+            "--bad-twist",
+            &format!("{NAN_T}:nan:0.05"),
+            &format!("{LIMIT_T}:limit:0.2"),
+        ])
+        .args(["--realtime-factor", "0", "--domain-id", DOMAIN])
+        .arg("--report")
+        .arg(&report)
+        .args(["--node-bin", env!("CARGO_BIN_EXE_quartic_gait_node")])
+        .arg("--ros-build")
+        .arg(&env.build)
+        .env_remove("RMW_IMPLEMENTATION")
+        .current_dir(ROOT)
+        .status()
+        .expect("run run_anchor.py");
+    eprintln!(
+        "run_anchor.py --robot monopod3d: {:.1} s wall for {SIM3_SECONDS} s of sim time",
+        started.elapsed().as_secs_f64()
+    );
+    let text = std::fs::read_to_string(&report)
+        .unwrap_or_else(|e| panic!("no report {} ({e}); exit {status}", report.display()));
+    let r: serde_json::Value = serde_json::from_str(&text).expect("report JSON");
+    assert!(
+        status.success(),
+        "run_anchor.py exited {status}: {}",
+        r["error"]
+    );
+    assert_eq!(
+        r["fell"], false,
+        "the robot fell: {} at {}",
+        r["fall_reason"], r["fall_time"]
+    );
+    assert!(
+        num(&r, "sim_seconds") >= SIM3_SECONDS - 0.01,
+        "ran {} s",
+        r["sim_seconds"]
+    );
+    let strides = r["strides"].as_array().expect("strides");
+    assert!(strides.len() >= 100, "only {} strides", strides.len());
+    for s in strides {
+        for k in ["roll_max_deg", "pitch_max_deg"] {
+            assert!(num(s, k) <= 15.0, "{k} {} at {} s", s[k], s["t_apex"]);
+        }
+    }
+
+    // The circle of the ramped command: its mean yaw rate within 2 % of the command, its
+    // fitted radius within 5 % of v/ψ̇ (anchor_report3d.py, the offline metrics).
+    let segs = r["summary"]["segments"].as_array().expect("segments");
+    let turn = segs
+        .iter()
+        .find(|s| num(s, "commanded_yaw_rate") == YAW_RATE)
+        .expect("the turning segment");
+    let circles = turn["circles_of_shaped_command"]
+        .as_array()
+        .expect("circles");
+    assert_eq!(circles.len(), 1, "{circles:?}");
+    let c = &circles[0];
+    let rate = num(c, "yaw_rate");
+    assert!(
+        (rate / YAW_RATE - 1.0).abs() <= 0.02,
+        "mean yaw rate {rate} rad/s over the circle (command {YAW_RATE})"
+    );
+    let radius = num(c, "radius");
+    assert!(
+        (radius / num(c, "commanded_radius") - 1.0).abs() <= 0.05,
+        "radius {radius} m (command {} m)",
+        c["commanded_radius"]
+    );
+    assert!(
+        (num(c, "t_start") - (TURN_T + YAW_RATE / (2.0 * YAW_ACCEL))).abs() < 1e-9,
+        "the circle's window starts at {}",
+        c["t_start"]
+    );
+
+    // The sideways push: the heading back within 5° of the line held within 15 strides.
+    let pushes = r["summary"]["pushes"].as_array().expect("pushes");
+    assert_eq!(pushes.len(), 1);
+    let p = &pushes[0];
+    assert!(
+        num(p, "max_heading_error_deg") > 0.5,
+        "the push did not turn the robot ({} deg)",
+        p["max_heading_error_deg"]
+    );
+    let back = p["strides_until_within_5deg"]
+        .as_u64()
+        .expect("heading back within 5 deg");
+    assert!(back <= 15, "heading within 5 deg only after {back} strides");
+
+    // Bad Twists: the NaN ones rejected, the out-of-limit ones clipped, both counted by the
+    // node; nothing non-finite published, the node alive.
+    let d = &r["node_diagnostics"];
+    let count = |k: &str| -> u64 {
+        d[k].as_str()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("{k} missing in {d}"))
+    };
+    let sent = &r["bad_twists"]["sent"];
+    assert!(sent["nan"].as_u64().unwrap_or(0) >= 1 && sent["limit"].as_u64().unwrap_or(0) >= 1);
+    assert!(
+        count("rejected_commands") >= sent["nan"].as_u64().unwrap(),
+        "rejected_commands {} for {} NaN Twists",
+        count("rejected_commands"),
+        sent["nan"]
+    );
+    assert!(
+        count("clipped_commands") >= sent["limit"].as_u64().unwrap(),
+        "clipped_commands {} for {} out-of-limit Twists",
+        count("clipped_commands"),
+        sent["limit"]
+    );
     for (k, v) in r["outputs"]["non_finite"].as_object().expect("non_finite") {
         assert_eq!(v.as_u64(), Some(0), "non-finite values on {k}");
     }

@@ -449,7 +449,7 @@ def _run3d(cfg: AnchorConfig3D, io: RosIO, log) -> dict:
         realtime_factor=data.time / wall if wall > 0 else None, realtime_factor_target=R,
         behind_max_s=behind_max,
         lockstep=dict(max_lag_s=cfg.max_lag, waits=waits, wall_waiting_s=wait_wall),
-        initial=initial, commands=sched.sent, pushes=pushes_done,
+        initial=initial, commands=sched.cmds, commands_sent=sched.sent, pushes=pushes_done,
         bad_twists=dict(windows=[list(b) for b in sched.bad], sent=sched.bad_sent),
         received=received, non_finite=nonfinite, rosout_warnings=rosout_warnings,
         force_ref_mismatch_s=ctrl.sag.ref_mismatch_ticks * dt,
