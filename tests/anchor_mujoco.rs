@@ -254,7 +254,7 @@ const NAN_T: f64 = 17.0;
 const LIMIT_T: f64 = 27.0;
 /// The node's yaw-rate ramp (rad/s², `analysis::spatial::heading`): the circle of the ramped
 /// command starts half the ramp's duration after the command.
-const YAW_ACCEL: f64 = 1.0;
+const YAW_ACCEL: f64 = 0.5;
 
 #[test]
 fn monopod3d_turns_on_the_node_through_ros2() {

@@ -22,17 +22,32 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, HERE)
+
+from anchor_node3d import YAW_ACCEL  # noqa: E402
 
 CIRCLE_T = 2 * math.pi / 0.5     # one circle at 0.5 rad/s [s]
 T_TURN = 3.0                     # the turns start here [s]
 
 
 def t(x: float) -> str:
-    return f"{x:.3f}"
+    return f"{x:.6f}"
+
+
+# The node ramps the yaw rate at YAW_ACCEL (0.5 rad/s²): a ramp from ψ̇0 to ψ̇1 turns the heading
+# as a step at its midpoint, |ψ̇1 − ψ̇0|/2a after the command. A figure-8 of two full circles of
+# the ramped command: the reversal commanded early by the difference of the two midpoints, the
+# end late by it.
+RAMP_MID_TURN = 0.5 / (2 * YAW_ACCEL)         # 0 → ±0.5 rad/s
+RAMP_MID_REVERSAL = 1.0 / (2 * YAW_ACCEL)     # +0.5 → −0.5 rad/s
 
 
 def scenarios() -> dict[str, list[str]]:
     t1, t2 = T_TURN + CIRCLE_T, T_TURN + 2 * CIRCLE_T
+    # The figure-8 of the ramped command (above).
+    f1 = T_TURN + RAMP_MID_TURN + CIRCLE_T - RAMP_MID_REVERSAL
+    f2 = f1 + RAMP_MID_REVERSAL + CIRCLE_T - RAMP_MID_TURN
+    fig8 = ["--cmd-vel", "0:5.0", f"{T_TURN}:5.0:0:0.5", f"{t(f1)}:5.0:0:-0.5", f"{t(f2)}:5.0:0:0"]
     at5 = ["--start-speed", "5.0"]
     s = {
         # 300 strides at 5.46 m/s (the robot's stride is 0.367 s).
@@ -41,9 +56,11 @@ def scenarios() -> dict[str, list[str]]:
                     "--cmd-vel", "0:5.0", f"{T_TURN}:5.0:0:0.5"],
         "circles_cw": [*at5, "--sim-seconds", t(T_TURN + 3 * CIRCLE_T + 1.0),
                        "--cmd-vel", "0:5.0", f"{T_TURN}:5.0:0:-0.5"],
-        "figure8": [*at5, "--sim-seconds", t(t2 + 3.0),
-                    "--cmd-vel", "0:5.0", f"{T_TURN}:5.0:0:0.5", f"{t(t1)}:5.0:0:-0.5",
-                    f"{t(t2)}:5.0:0:0"],
+        "figure8": [*at5, "--sim-seconds", t(f2 + 3.0), *fig8],
+        # The same with the commands one circle apart (the ramps leave the path open).
+        "figure8_command_times": [*at5, "--sim-seconds", t(t2 + 3.0),
+                                  "--cmd-vel", "0:5.0", f"{T_TURN}:5.0:0:0.5",
+                                  f"{t(t1)}:5.0:0:-0.5", f"{t(t2)}:5.0:0:0"],
         "speed_turn": [*at5, "--sim-seconds", t(T_TURN + 3 * CIRCLE_T),
                        "--cmd-vel", "0:5.0", f"{T_TURN}:5.0:0:0.5", f"{t(t1)}:5.8:0:0.5"],
         "pushes": [*at5, "--sim-seconds", "30", "--cmd-vel", "0:5.0",
@@ -51,9 +68,7 @@ def scenarios() -> dict[str, list[str]]:
         # Beyond the template's limit at 5 m/s: the node clips the command to it.
         "limit": [*at5, "--sim-seconds", t(T_TURN + 8.0 + 1.3 * 2 * math.pi / 0.571),
                   "--cmd-vel", "0:5.0", f"{T_TURN}:5.0:0:0.8"],
-        "figure8_force": ["--control", "force", *at5, "--sim-seconds", t(t2 + 3.0),
-                          "--cmd-vel", "0:5.0", f"{T_TURN}:5.0:0:0.5", f"{t(t1)}:5.0:0:-0.5",
-                          f"{t(t2)}:5.0:0:0"],
+        "figure8_force": ["--control", "force", *at5, "--sim-seconds", t(f2 + 3.0), *fig8],
         # Bad Twists during a turn: NaN speed, infinite yaw rate, 5 rad/s yaw rate.
         "bad_twists": [*at5, "--sim-seconds", "20", "--cmd-vel", "0:5.0", f"{T_TURN}:5.0:0:0.5",
                        "--bad-twist", "8:nan:0.5", "11:inf:0.5", "14:limit:0.5"],
@@ -81,7 +96,7 @@ def write_summary(rows: dict, path: str):
          "anchor_node3d.py)", "",
          "Impedance control unless noted, `feedback: speed` (force mode: `resync`), ε = 30, "
          "μ = 0.493, k_I = 0.05; the node's heading controller (gain 0.7, yaw-rate ramp "
-         "1 rad/s²). Circles: windows of one full turn from the command's time shifted by half "
+         "0.5 rad/s²). Circles: windows of one full turn from the command's time shifted by half "
          "the ramp (anchor_report3d.py).", "",
          "| scenario | fell | strides | max roll / pitch | speed within 2 % after (strides), "
          "per segment | circles (mean yaw rate, radius) | other | node CPU / anchor CPU per "
@@ -93,12 +108,16 @@ def write_summary(rows: dict, path: str):
         settle = ", ".join(f"{sg['commanded_speed']:.1f}/{sg['commanded_yaw_rate']:+.2f}: "
                            f"{sg['settle_strides']}" for sg in segs)
         circ = " / ".join(filter(None, (circles_text(sg) for sg in segs)))
+        if "as_followed" in s:
+            circ += " — as followed (clipped): " + " / ".join(
+                filter(None, (circles_text(sg) for sg in s["as_followed"])))
         other = []
         if "max_abs_heading_deviation_deg" in s:
             other.append(f"heading within {s['max_abs_heading_deviation_deg']:.3f}° of the start,"
                          f" lateral drift {100 * s['lateral_drift_m']:.2f} cm")
         if "turns_closure_m" in s:
-            other.append(f"ends {s['turns_closure_m']:.2f} m from its start")
+            other.append(f"{s['turns_closure_m']:.2f} m from its start when the turns end, "
+                         f"its path back within {s['path_closure_m']:.2f} m of it")
         for p in s.get("pushes", []):
             other.append(f"push {p['impulse']} N·s: heading error max "
                          f"{p['max_heading_error_deg']:.2f}°, within 5° after "
@@ -137,10 +156,8 @@ def main():
     os.makedirs(rdir, exist_ok=True)
     rows = {}
     for name, args in scenarios().items():
-        if a.only and name not in a.only:
-            continue
         path = os.path.join(rdir, f"{name}.json")
-        if not a.summary_only:
+        if not a.summary_only and not (a.only and name not in a.only):
             cmd = [sys.executable, os.path.join(HERE, "run_anchor.py"), "--robot", "monopod3d",
                    *args, "--realtime-factor", "0", "--report", path,
                    "--figure", os.path.join(rdir, f"{name}.png"), "--node-bin", a.node_bin,

@@ -57,7 +57,7 @@ from offline_trial3d import Sensors3D, contact_friction_ratio, tilt_angles  # no
 
 # The node's yaw-rate ramp (analysis::spatial::heading: the reference's yaw acceleration): the
 # commanded heading of the report advances at the command ramped this way, as the node's does.
-YAW_ACCEL = 1.0
+YAW_ACCEL = 0.5
 PUSH_DURATION = 0.01
 BAD_TWIST_KINDS = ("nan", "inf", "limit")
 # The 1 kHz traces (one row per millisecond of sim time).

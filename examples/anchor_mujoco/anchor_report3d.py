@@ -19,7 +19,7 @@ import math
 import numpy as np
 
 from anchor_node3d import TEMPLATE3_COLS, YAW_ACCEL
-from offline_trial3d import push_recovery, summarise
+from offline_trial3d import circle_metrics, push_recovery, summarise
 
 
 def _res_for_metrics(raw: dict, cmds, pushes) -> dict:
@@ -31,12 +31,55 @@ def _res_for_metrics(raw: dict, cmds, pushes) -> dict:
                             pushes=[tuple(p) for p in pushes]))
 
 
+def _steady_circles(out: dict, strides, cmds) -> None:
+    """Each turning segment's circles of the ramped command with the radius fitted on the
+    steady part only (after the node's ramp to the segment's yaw rate has ended)."""
+    for seg in out.get("segments", []):
+        if seg["commanded_yaw_rate"] == 0.0:
+            continue
+        a, wz = seg["t_start"], seg["commanded_yaw_rate"]
+        later = [c for c in cmds if c[0] > a + 1e-9]
+        b = later[0][0] if later else math.inf
+        prev = [c[3] for c in cmds if c[0] < a - 1e-9]
+        ramp = abs(wz - (prev[-1] if prev else 0.0)) / YAW_ACCEL
+        # The ramped command keeps this rate until the midpoint of the next command's ramp.
+        ramp_next = abs(later[0][3] - wz) / YAW_ACCEL if later else 0.0
+        # A speed change in the turn (the same yaw rate) does not end its circles.
+        turn_end = next((c[0] for c in later if c[3] != wz), math.inf)
+        end = b + ramp_next / 2 if turn_end == b else turn_end
+        seg["circles_of_shaped_command"] = circle_metrics(
+            strides, a, end + 1e-6, ramp / 2, b, fit_from=a + ramp)
+
+
+def _as_followed(raw: dict, cmds) -> tuple[list, list]:
+    """Strides and commands with each yaw rate replaced by what the node followed (its clip to
+    the steering limit, gait_state.yaw_rate at the apex): the circles of a clipped command."""
+    strides = [dict(s, commanded_yaw_rate=s["template"]["yaw_rate"]) for s in raw["strides"]]
+    out = []
+    for c in cmds:
+        seg = [s for s in strides if s["t_apex"] >= c[0]]
+        wz = seg[min(len(seg) - 1, 5)]["commanded_yaw_rate"] if seg else c[3]
+        out.append((c[0], c[1], c[2], wz))
+    for s in strides:   # one value per segment (the followed rate, constant in the segment)
+        k = max(i for i, c in enumerate(out) if c[0] <= s["t_apex"] + 1e-9)
+        s["commanded_yaw_rate"] = out[k][3]
+    return strides, out
+
+
 def summary3d(raw: dict, cmds, pushes) -> dict:
     """Acceptance figures of a run: ``summarise`` (per command segment: speed settling,
-    circles, heading error), pushes, and the whole-run ones."""
+    circles, heading error), pushes, and the whole-run ones. Where the node clipped a yaw rate
+    to its limit, ``as_followed`` has the circles of the yaw rate it followed."""
     res = _res_for_metrics(raw, cmds, pushes)
     out = summarise("ros", res)
     st = raw["strides"]
+    _steady_circles(out, st, cmds)
+    if st and any(abs(s["template"]["yaw_rate"]) < abs(s["commanded_yaw_rate"]) - 1e-6
+                  for s in st[-5:]):
+        fst, fcmds = _as_followed(raw, cmds)
+        fol = summarise("ros", dict(res, strides=fst, config=dict(res["config"], cmd_vel=fcmds)))
+        _steady_circles(fol, fst, fcmds)
+        out["as_followed"] = fol["segments"]
     if pushes:
         out["pushes"] = push_recovery(res)
     if not st:
@@ -61,6 +104,19 @@ def summary3d(raw: dict, cmds, pushes) -> dict:
             b = next((r for r in st if r["t_apex"] >= after[0][0]), None)
             if b is not None:
                 out["turns_closure_m"] = math.hypot(b["x"] - a["x"], b["y"] - a["y"])
+                # Where the path comes back: its closest approach to the start point after
+                # the last turn was commanded (between apexes, the path is a straight chord:
+                # good to a few cm at 1.4 m a stride). A robot that lags the command in time
+                # (the node's φ steps at most 0.1 rad a stride) closes its path later.
+                pts = [(r["x"], r["y"]) for r in st if r["t_apex"] >= turns[-1][0]]
+                best = math.inf
+                for (x1, y1), (x2, y2) in zip(pts, pts[1:]):
+                    dx, dy = x2 - x1, y2 - y1
+                    L2 = dx * dx + dy * dy
+                    u = 0.0 if L2 == 0.0 else min(max(((a["x"] - x1) * dx + (a["y"] - y1) * dy)
+                                                      / L2, 0.0), 1.0)
+                    best = min(best, math.hypot(x1 + u * dx - a["x"], y1 + u * dy - a["y"]))
+                out["path_closure_m"] = best if pts[1:] else None
     return out
 
 
@@ -107,7 +163,8 @@ def print_summary3d(rep: dict):
             line += (f"; circle {c['yaw_rate']:+.4f} rad/s R {c['radius']:.2f} m "
                      f"v {c['mean_speed']:.3f}")
         print(line)
-    for k in ("max_abs_heading_deviation_deg", "lateral_drift_m", "turns_closure_m"):
+    for k in ("max_abs_heading_deviation_deg", "lateral_drift_m", "turns_closure_m",
+              "path_closure_m"):
         if k in s:
             print(f"  {k}: {s[k]:.4f}")
     for pu in s.get("pushes", []):

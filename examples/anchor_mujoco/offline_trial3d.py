@@ -387,7 +387,7 @@ def fit_circle(x, y) -> tuple[float, float, float]:
 
 
 def circle_metrics(strides, t0: float, t1: float, shift: float = 0.0,
-                   fit_until: float = math.inf) -> list[dict]:
+                   fit_until: float = math.inf, fit_from: float = -math.inf) -> list[dict]:
     """Per full circle of the command given at t0 (until t1): windows [t0 + k·T, t0 + (k+1)·T],
     T = 2π/|ψ̇_c|. Mean yaw rate = the robot's heading change over the window / T (heading
     interpolated linearly between measured apexes: it turns only in stance, which is centred
@@ -395,7 +395,9 @@ def circle_metrics(strides, t0: float, t1: float, shift: float = 0.0,
     fitted (Kåsa) to the apexes inside the window, mean apex speed. ``shift`` moves the windows
     later: by half the yaw-rate ramp of the command shaping, they are the circles of the shaped
     command (a linear ramp over τ turns the heading as a step at τ/2 would); the radius is
-    fitted to the apexes before ``fit_until`` only (a speed step right after the segment)."""
+    fitted to the apexes before ``fit_until`` only (a speed step right after the segment) and
+    after ``fit_from`` (the end of the yaw-rate ramp: a path whose curvature is still ramping is
+    not a circle)."""
     seg = [s for s in strides if t0 <= s["t_apex"] < t1]
     if not seg or seg[0]["commanded_yaw_rate"] == 0.0:
         return []
@@ -409,7 +411,7 @@ def circle_metrics(strides, t0: float, t1: float, shift: float = 0.0,
         a, b = t0 + shift + k * period, t0 + shift + (k + 1) * period
         if b > min(t1, t[-1]) + 1e-9:
             break
-        pts = [s for s in strides if a <= s["t_apex"] <= min(b, fit_until)]
+        pts = [s for s in strides if max(a, fit_from) <= s["t_apex"] <= min(b, fit_until)]
         dpsi = float(np.interp(b, t, psi) - np.interp(a, t, psi))
         _, _, r = fit_circle([p["x"] for p in pts], [p["y"] for p in pts])
         out.append(dict(t_start=a, t_end=b, strides=len(pts), yaw_rate=dpsi / period,

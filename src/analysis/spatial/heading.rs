@@ -16,8 +16,11 @@
 //! deadbeat on the heading; the default g = 0.7 ([`DEFAULT_GAIN`]) leaves 0.3 of the error per
 //! stride, because near the limit of the stable turns the deadbeat's stride-to-stride φ
 //! corrections couple with the sagittal period-2 mode (a multiplier near −1) and diverge. The
-//! reference's rate ramps to a new command at 1 rad/s² and φ changes by at most 0.1 rad per
-//! stride, so that a turn is entered through nearby steady turns; φ is clipped to ± the steering
+//! reference's rate ramps to a new command at 0.5 rad/s² and φ changes by at most 0.1 rad per
+//! stride, so that a turn is entered through nearby steady turns; the ramp is slow enough for
+//! that step (reversing a 10 m circle at 5 m/s, φ ≈ ±0.23, takes 2 s, 0.07 rad per stride: a
+//! ramp that outran the step would let the heading error grow while φ lags, and near the limit
+//! φ has little margin left to take it back); φ is clipped to ± the steering
 //! map's limit; every clip is reported and counted. The controller also returns the feed-forward
 //! amplitude δ(φ) of the turning gait, which keeps the commanded speed in the turn.
 //!
@@ -43,8 +46,9 @@ pub const DEFAULT_GAIN: f64 = 0.7;
 
 /// Default largest change of φ per stride (rad).
 pub const DEFAULT_MAX_STEP: f64 = 0.1;
-/// Default ramp of the reference's yaw rate towards a new command (rad/s²).
-pub const DEFAULT_MAX_YAW_ACCELERATION: f64 = 1.0;
+/// Default ramp of the reference's yaw rate towards a new command (rad/s²): slow enough that φ
+/// follows it within [`DEFAULT_MAX_STEP`] per stride (module doc).
+pub const DEFAULT_MAX_YAW_ACCELERATION: f64 = 0.5;
 
 /// What the controller asks of the coming stance.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
