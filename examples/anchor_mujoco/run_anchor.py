@@ -127,6 +127,9 @@ def reexec(a, argv):
     env["PYTHONPATH"] = os.pathsep.join([*sites, *filter(None, [env.get("PYTHONPATH")])])
     env["LD_LIBRARY_PATH"] = os.pathsep.join([*libs, *filter(None, [env.get("LD_LIBRARY_PATH")])])
     env["ROS_DOMAIN_ID"] = str(a.domain_id)
+    if getattr(a, "animation", None):
+        # MuJoCo picks its OpenGL backend at import: headless EGL for the offscreen renderer.
+        env.setdefault("MUJOCO_GL", "egl")
     env.pop("RMW_IMPLEMENTATION", None)  # rclpy's default (Fast DDS): the one the wheels ship
     cmd = [sys.executable, os.path.abspath(__file__), *argv]
     if a.no_netns:
