@@ -325,8 +325,8 @@ fn monopod3d_turns_on_the_node_through_ros2() {
         }
     }
 
-    // The circle of the ramped command: its mean yaw rate within 2 % of the command, its
-    // fitted radius within 5 % of v/ψ̇ (anchor_report3d.py, the offline metrics).
+    // The circle of the ramped command: the robot's heading change over it within 2 % of the
+    // ramped command's, the fitted radius within 5 % of v/ψ̇ (anchor_report3d.py).
     let segs = r["summary"]["segments"].as_array().expect("segments");
     let turn = segs
         .iter()
@@ -339,8 +339,9 @@ fn monopod3d_turns_on_the_node_through_ros2() {
     let c = &circles[0];
     let rate = num(c, "yaw_rate");
     assert!(
-        (rate / YAW_RATE - 1.0).abs() <= 0.02,
-        "mean yaw rate {rate} rad/s over the circle (command {YAW_RATE})"
+        num(c, "yaw_rate_error").abs() <= 0.02,
+        "mean yaw rate {rate} rad/s over the circle, the ramped command's {}",
+        c["commanded_mean_yaw_rate"]
     );
     let radius = num(c, "radius");
     assert!(

@@ -86,8 +86,11 @@ def pct(x, nd=2):
 def circles_text(seg: dict) -> str:
     out = []
     for c in seg.get("circles_of_shaped_command", []):
-        out.append(f"{c['yaw_rate']:+.4f} rad/s ({pct(c['yaw_rate'] / c['commanded_yaw_rate'] - 1)}),"
-                   f" R {c['radius']:.2f} m ({pct(c['radius'] / c['commanded_radius'] - 1, 1)})")
+        e = c.get("yaw_rate_error")
+        out.append(f"{c['yaw_rate']:+.4f} rad/s ({pct(e) if e is not None else '–'} of the "
+                   f"ramped command's {c.get('commanded_mean_yaw_rate', math.nan):+.4f}),"
+                   f" R {c['radius']:.2f} m ({pct(c['radius'] / c['commanded_radius'] - 1, 1)}),"
+                   f" v {c['mean_speed']:.3f} m/s")
     return "; ".join(out)
 
 
@@ -116,8 +119,9 @@ def write_summary(rows: dict, path: str):
             other.append(f"heading within {s['max_abs_heading_deviation_deg']:.3f}° of the start,"
                          f" lateral drift {100 * s['lateral_drift_m']:.2f} cm")
         if "turns_closure_m" in s:
-            other.append(f"{s['turns_closure_m']:.2f} m from its start when the turns end, "
-                         f"its path back within {s['path_closure_m']:.2f} m of it")
+            pc = s.get("path_closure_m")
+            other.append(f"{s['turns_closure_m']:.2f} m from its start when the turns end"
+                         + (f", its path back within {pc:.2f} m of it" if pc is not None else ""))
         for p in s.get("pushes", []):
             other.append(f"push {p['impulse']} N·s: heading error max "
                          f"{p['max_heading_error_deg']:.2f}°, within 5° after "

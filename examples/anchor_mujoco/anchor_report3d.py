@@ -10,7 +10,10 @@ template, commanded path) and the heading against time.
 The circles: windows of one full turn (2π/|ψ̇|) from the command's time (``circles``) and
 from the command's time shifted by half the node's yaw-rate ramp (``circles_of_shaped_command``:
 a linear ramp over τ turns the heading as a step at τ/2 would; the node ramps at
-``anchor_node3d.YAW_ACCEL``). The acceptance bounds are read on the second.
+``anchor_node3d.YAW_ACCEL``), with the radius fitted after the ramp and the robot's heading
+change compared with the ramped command's over the same window (``yaw_rate_error``: a window
+that holds half a ramp is turned less by the command itself). The acceptance bounds are read
+on the second.
 """
 from __future__ import annotations
 
@@ -47,8 +50,18 @@ def _steady_circles(out: dict, strides, cmds) -> None:
         # A speed change in the turn (the same yaw rate) does not end its circles.
         turn_end = next((c[0] for c in later if c[3] != wz), math.inf)
         end = b + ramp_next / 2 if turn_end == b else turn_end
-        seg["circles_of_shaped_command"] = circle_metrics(
-            strides, a, end + 1e-6, ramp / 2, b, fit_from=a + ramp)
+        circles = circle_metrics(strides, a, end + 1e-6, ramp / 2, b, fit_from=a + ramp)
+        # The commanded heading change over the same window: the window holds part of the
+        # node's ramps, where the command itself turns slower than ψ̇ (a whole ramp turns as a
+        # step at its midpoint, half of one does not).
+        t = np.array([s["t_apex"] for s in strides])
+        ref = np.array([s["heading_ref"] for s in strides])
+        for c in circles:
+            d_ref = float(np.interp(c["t_end"], t, ref) - np.interp(c["t_start"], t, ref))
+            c["commanded_heading_change"] = d_ref
+            c["commanded_mean_yaw_rate"] = d_ref / (c["t_end"] - c["t_start"])
+            c["yaw_rate_error"] = c["heading_change"] / d_ref - 1.0 if d_ref else None
+        seg["circles_of_shaped_command"] = circles
 
 
 def _as_followed(raw: dict, cmds) -> tuple[list, list]:

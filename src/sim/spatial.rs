@@ -7,6 +7,12 @@
 //! fall guards and the mid-stance and peak-force monitors located on its dense output. The leg
 //! placement ([`LegPlacement`], the steering offset φ) is an input that takes effect at the
 //! coming touchdown. Nothing here allocates after construction.
+//!
+//! One file for one simulator: its state (phase, foot, placement, pending parameters, the event
+//! queue) is shared by every phase transition, and the invariants between them (a placement
+//! takes effect only while the foot is up, parameters change only in flight) are kept here, in
+//! one place; the stepping shared with the planar simulator is in [`driver`], the records in
+//! `spatial_records`.
 
 use super::driver;
 use super::events::EventQueue;
