@@ -47,10 +47,8 @@ def _steady_circles(out: dict, strides, cmds) -> None:
         ramp = abs(wz - (prev[-1] if prev else 0.0)) / YAW_ACCEL
         # The ramped command keeps this rate until the midpoint of the next command's ramp.
         ramp_next = abs(later[0][3] - wz) / YAW_ACCEL if later else 0.0
-        # A speed change in the turn (the same yaw rate) does not end its circles.
-        turn_end = next((c[0] for c in later if c[3] != wz), math.inf)
-        end = b + ramp_next / 2 if turn_end == b else turn_end
-        circles = circle_metrics(strides, a, end + 1e-6, ramp / 2, b, fit_from=a + ramp)
+        circles = circle_metrics(strides, a, b + ramp_next / 2 + 1e-6, ramp / 2, b,
+                                 fit_from=a + ramp)
         # The commanded heading change over the same window: the window holds part of the
         # node's ramps, where the command itself turns slower than ψ̇ (a whole ramp turns as a
         # step at its midpoint, half of one does not).

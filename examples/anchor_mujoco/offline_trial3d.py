@@ -412,6 +412,8 @@ def circle_metrics(strides, t0: float, t1: float, shift: float = 0.0,
         if b > min(t1, t[-1]) + 1e-9:
             break
         pts = [s for s in strides if max(a, fit_from) <= s["t_apex"] <= min(b, fit_until)]
+        if len(pts) < 3:
+            break
         dpsi = float(np.interp(b, t, psi) - np.interp(a, t, psi))
         _, _, r = fit_circle([p["x"] for p in pts], [p["y"] for p in pts])
         out.append(dict(t_start=a, t_end=b, strides=len(pts), yaw_rate=dpsi / period,
