@@ -172,6 +172,9 @@ def main():
         if os.path.exists(path):
             with open(path) as f:
                 rows[name] = json.load(f)
+            # The tables from the stored strides with this checkout's metrics.
+            from anchor_report3d import resummarise
+            rows[name]["summary"] = resummarise(rows[name])
     write_summary(rows, os.path.join(a.out, "ros_summary3d.md"))
 
 

@@ -62,9 +62,26 @@ def _steady_circles(out: dict, strides, cmds) -> None:
         seg["circles_of_shaped_command"] = circles
 
 
+def ramped_heading(cmds, times, psi0: float, dt: float = 0.001) -> list[float]:
+    """The commanded heading at ``times`` (sorted): ψ0 plus the integral of the commands' yaw
+    rates ramped at YAW_ACCEL, as the node's reference (and anchor_node3d's) advances."""
+    out, t, psi, rate, i = [], 0.0, psi0, 0.0, 0
+    for tq in times:
+        while t < tq - 1e-12:
+            while i + 1 < len(cmds) and cmds[i + 1][0] <= t + 1e-12:
+                i += 1
+            target = cmds[i][3] if cmds and cmds[i][0] <= t + 1e-12 else 0.0
+            rate = min(max(target, rate - YAW_ACCEL * dt), rate + YAW_ACCEL * dt)
+            psi += rate * dt
+            t += dt
+        out.append(psi)
+    return out
+
+
 def _as_followed(raw: dict, cmds) -> tuple[list, list]:
     """Strides and commands with each yaw rate replaced by what the node followed (its clip to
-    the steering limit, gait_state.yaw_rate at the apex): the circles of a clipped command."""
+    the steering limit, gait_state.yaw_rate at the apex), and the commanded heading ramped to
+    it: the circles of a clipped command."""
     strides = [dict(s, commanded_yaw_rate=s["template"]["yaw_rate"]) for s in raw["strides"]]
     out = []
     for c in cmds:
@@ -74,6 +91,9 @@ def _as_followed(raw: dict, cmds) -> tuple[list, list]:
     for s in strides:   # one value per segment (the followed rate, constant in the segment)
         k = max(i for i, c in enumerate(out) if c[0] <= s["t_apex"] + 1e-9)
         s["commanded_yaw_rate"] = out[k][3]
+    refs = ramped_heading(out, [s["t_apex"] for s in strides], raw["initial"]["heading"])
+    for s, r in zip(strides, refs):
+        s["heading_ref"] = r
     return strides, out
 
 
@@ -85,7 +105,7 @@ def summary3d(raw: dict, cmds, pushes) -> dict:
     out = summarise("ros", res)
     st = raw["strides"]
     _steady_circles(out, st, cmds)
-    if st and any(abs(s["template"]["yaw_rate"]) < abs(s["commanded_yaw_rate"]) - 1e-6
+    if st and any(0.0 < abs(s["template"]["yaw_rate"]) < abs(s["commanded_yaw_rate"]) - 1e-6
                   for s in st[-5:]):
         fst, fcmds = _as_followed(raw, cmds)
         fol = summarise("ros", dict(res, strides=fst, config=dict(res["config"], cmd_vel=fcmds)))
@@ -129,6 +149,16 @@ def summary3d(raw: dict, cmds, pushes) -> dict:
                     best = min(best, math.hypot(x1 + u * dx - a["x"], y1 + u * dy - a["y"]))
                 out["path_closure_m"] = best if pts[1:] else None
     return out
+
+
+def resummarise(report: dict) -> dict:
+    """``summary3d`` again from a written report (its strides and scenario)."""
+    sc = report["parameters"]["scenario"]
+    raw = dict(strides=report["strides"], fell=report["fell"],
+               fall_reason=report["fall_reason"], fall_time=report["fall_time"],
+               sim_seconds=report["sim_seconds"], wall_seconds=report["wall_seconds"],
+               initial=report["parameters"]["template"])
+    return summary3d(raw, [tuple(c) for c in sc["cmd_vel"]], [tuple(p) for p in sc["pushes"]])
 
 
 def build_report3d(raw: dict, parameters: dict, node_info: dict) -> dict:
