@@ -57,5 +57,7 @@ pub mod params;
 pub mod plot;
 pub mod ros;
 pub mod rt;
+#[cfg(feature = "security")]
+pub mod security;
 pub mod sim;
 pub mod telemetry;

@@ -13,6 +13,8 @@ mod limit_cycle;
 mod param_args;
 pub mod perturb;
 pub mod plot;
+#[cfg(feature = "security")]
+pub mod security;
 mod simulate;
 pub mod slip;
 mod speed_regulate;
@@ -63,6 +65,9 @@ pub enum Command {
     Perturb(perturb::PerturbArgs),
     /// The 3-D template's steering map: steady turns vs steering offset and speed, and the limit.
     SteeringMap(SteeringMapArgs),
+    /// SROS2 keystores without ROS: create-keystore, create-enclave, create-permission.
+    #[cfg(feature = "security")]
+    Security(security::SecurityArgs),
 }
 
 /// Runs the subcommand of `cli`, writing its output to `out`.
@@ -78,5 +83,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), Box<dyn std::error::Erro
         Command::StabilityMap(a) => stability_map::run(a, out),
         Command::Perturb(a) => perturb::run(a, out),
         Command::SteeringMap(a) => steering_map::run(a, out),
+        #[cfg(feature = "security")]
+        Command::Security(a) => security::run(a, out),
     }
 }

@@ -28,6 +28,7 @@ mod measured;
 pub mod parameters;
 pub mod qos;
 mod run;
+pub mod secure;
 mod startup;
 mod worker;
 
@@ -67,6 +68,9 @@ pub enum NodeError {
     /// The model has no limit cycle for these parameters (exit code 2).
     #[error("no limit cycle for the configured parameters: {0}")]
     NoLimitCycle(String),
+    /// Security is enforced and the enclave is unusable: the file and the reason (exit code 2).
+    #[error("security: {0}")]
+    Security(String),
     /// DDS or node creation failed (exit code 1).
     #[error("DDS: {0}")]
     Dds(String),
@@ -79,7 +83,7 @@ impl NodeError {
     /// The process exit code for this error.
     pub fn exit_code(&self) -> u8 {
         match self {
-            NodeError::Config(_) | NodeError::NoLimitCycle(_) => 2,
+            NodeError::Config(_) | NodeError::NoLimitCycle(_) | NodeError::Security(_) => 2,
             NodeError::Dds(_) | NodeError::Io(_) => 1,
         }
     }

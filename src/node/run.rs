@@ -11,7 +11,7 @@ use futures::future::Either;
 use futures::{FutureExt, StreamExt};
 use ros2_client::dds::rustdds::DomainParticipantBuilder;
 use ros2_client::ros2::LogLevel;
-use ros2_client::{Context, ContextOptions, NodeName, NodeOptions, ServiceMapping};
+use ros2_client::{Context, NodeName, NodeOptions, ServiceMapping};
 
 use super::control::{Commands, Control, Job};
 use super::dds::{Publishers, TopicFactory};
@@ -19,6 +19,7 @@ use super::engine::{ConfigureError, Engine, Shared, TimeSource};
 use super::lifecycle::{Callback, Machine, Outcome};
 use super::lifecycle_server::{self as lcs, LifecycleServers};
 use super::log::{Logger, Rejections};
+use super::secure::{self, Security, SecurityEnv};
 use super::startup::{Startup, startup};
 use super::{DdsEnv, NodeError, dds_error, lock};
 use crate::ros::msg::lifecycle_msgs::ChangeStateResponse;
@@ -34,17 +35,26 @@ pub fn run(argv: &[String]) -> Result<Summary, NodeError> {
     run_with(startup, env)
 }
 
-fn context(env: DdsEnv) -> Result<Context, NodeError> {
+/// The participant, secured by the enclave when [`Security::On`]. One builder for every case,
+/// so the loopback-only restriction and the security plugins combine.
+fn context(env: DdsEnv, security: &Security) -> Result<Context, NodeError> {
+    #[cfg_attr(not(feature = "security"), allow(unused_mut))]
+    let mut dpb = DomainParticipantBuilder::new(env.domain_id);
     if env.localhost_only {
-        let dp = DomainParticipantBuilder::new(env.domain_id)
-            .with_only_networks([Ipv4Addr::LOCALHOST])
-            .build()
-            .map_err(dds_error("participant"))?;
-        Context::from_domain_participant(dp).map_err(dds_error("context"))
-    } else {
-        Context::with_options(ContextOptions::new().domain_id(env.domain_id))
-            .map_err(dds_error("context"))
+        dpb = dpb.with_only_networks([Ipv4Addr::LOCALHOST]);
     }
+    #[cfg(feature = "security")]
+    if let Security::On { dir, .. } = security {
+        use ros2_client::dds::rustdds::DomainParticipantSecurityConfigFiles;
+        // SROS2 keys are unencrypted PKCS#8 (RustDDS reads no encrypted key): no password.
+        dpb = dpb.builtin_security(
+            DomainParticipantSecurityConfigFiles::with_ros_default_names(dir, String::new()),
+        );
+    }
+    #[cfg(not(feature = "security"))]
+    let _ = security;
+    let dp = dpb.build().map_err(dds_error("participant"))?;
+    Context::from_domain_participant(dp).map_err(dds_error("context"))
 }
 
 /// Runs the node with a parsed start-up and DDS environment.
@@ -58,7 +68,9 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
             .as_ref()
             .map_err(|e| NodeError::NoLimitCycle(e.to_string()))?;
     }
-    let ctx = context(env)?;
+    // Before any DDS entity: an Enforce failure exits here, with the file and the reason.
+    let security = secure::resolve(&startup, &env, &SecurityEnv::from_env())?;
+    let ctx = context(env, &security)?;
 
     // The loop's command slots are connected at configure; until then they lead nowhere.
     let (job_tx, job_rx) = mpsc::channel::<Job>();
@@ -111,6 +123,11 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
     let log = Logger::new(&node, min_level);
     for w in &startup.warnings {
         log.log(LogLevel::Warn, w);
+    }
+    match &security {
+        Security::Off => {}
+        Security::On { .. } => log.log(LogLevel::Info, &security.describe().unwrap_or_default()),
+        Security::Unsecured(w) => log.log(LogLevel::Warn, w),
     }
     log.log(LogLevel::Info, layout.describe());
 

@@ -34,6 +34,11 @@ impl Startup {
         }
     }
 
+    /// `--ros-args --enclave NAME` (`-e`), if given.
+    pub fn enclave_arg(&self) -> Option<&str> {
+        self.args.enclave.as_deref()
+    }
+
     /// Applies the `-r from:=to` topic remaps to a fully qualified name.
     pub fn remap(&self, full_name: &str) -> String {
         params::apply_remap(&self.args, NODE_NAME, full_name)

@@ -16,7 +16,7 @@
 
 mod file;
 mod file_error;
-mod names;
+pub(crate) mod names;
 mod node_blocks;
 mod overrides;
 mod remap;

@@ -87,6 +87,9 @@ pub struct RosArgs {
     pub stdout_logs: Option<bool>,
     /// `--enable-external-lib-logs` / `--disable-external-lib-logs` (the last one wins).
     pub external_lib_logs: Option<bool>,
+    /// `-e`/`--enclave NAME`: the security enclave (the last one wins). rcl validates it as a
+    /// fully qualified name when it resolves the enclave; so does the node (`node::secure`).
+    pub enclave: Option<String>,
 }
 
 /// Why the ROS part of a command line was rejected.
@@ -188,6 +191,7 @@ pub fn parse_ros_args(args: &[String]) -> Result<RosArgs, RosArgsError> {
                     None => out.log_level = Some(LogLevel::parse(v).ok_or_else(bad)?),
                 }
             }
+            "-e" | "--enclave" => out.enclave = Some(value()?.clone()),
             "--enable-rosout-logs" => out.rosout_logs = Some(true),
             "--disable-rosout-logs" => out.rosout_logs = Some(false),
             "--enable-stdout-logs" => out.stdout_logs = Some(true),

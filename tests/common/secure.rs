@@ -1,0 +1,110 @@
+//! Helpers of the SROS2 tests (`tests/node_secure*.rs`): scratch directories, keystores made by
+//! the `quartic_gait security` subcommands, running the node with `ROS_SECURITY_*`, bounded
+//! waits. Included with `#[path]` by those tests only (not from `common/mod.rs`: the benches
+//! include that and have no `CARGO_BIN_EXE_*`).
+#![allow(dead_code)]
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn manifest_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A fresh scratch directory under the system temp dir (removed first if it exists).
+pub fn scratch(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("qg_sec_{}_{tag}", std::process::id()));
+    let _ = fs::remove_dir_all(&d);
+    fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Runs `quartic_gait security ARGS` and asserts success.
+#[track_caller]
+pub fn security_cli(args: &[&str], domain: u16) {
+    let out = Command::new(env!("CARGO_BIN_EXE_quartic_gait"))
+        .arg("security")
+        .args(args)
+        .env("ROS_DOMAIN_ID", domain.to_string())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "security {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// The repository's policy, `params/quartic_gait_policy.xml`.
+pub fn policy() -> PathBuf {
+    manifest_dir().join("params/quartic_gait_policy.xml")
+}
+
+/// A keystore at `dir` for `domain` with the given enclaves, permissions from the shipped policy.
+pub fn keystore(dir: &Path, domain: u16, enclaves: &[&str]) {
+    let d = dir.to_str().unwrap();
+    security_cli(&["create-keystore", d], domain);
+    let p = policy();
+    for e in enclaves {
+        security_cli(&["create-enclave", d, e], domain);
+        security_cli(&["create-permission", d, e, p.to_str().unwrap()], domain);
+    }
+}
+
+/// The node's command: `ROS_LOCALHOST_ONLY=1`, the domain, stderr to `log`, no security
+/// variables (callers add them).
+pub fn node_command(domain: u16, args: &[&str], log: &Path) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_quartic_gait_node"));
+    c.args(args)
+        .env("ROS_DOMAIN_ID", domain.to_string())
+        .env("ROS_LOCALHOST_ONLY", "1")
+        .env_remove("ROS_SECURITY_ENABLE")
+        .env_remove("ROS_SECURITY_STRATEGY")
+        .env_remove("ROS_SECURITY_KEYSTORE")
+        .env_remove("ROS_SECURITY_ENCLAVE_OVERRIDE")
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(fs::File::create(log).unwrap());
+    c
+}
+
+/// Waits at most `limit` for `child` to exit; kills it and returns `None` if it does not.
+pub fn wait_exit(child: &mut Child, limit: Duration) -> Option<i32> {
+    let end = Instant::now() + limit;
+    while Instant::now() < end {
+        if let Ok(Some(s)) = child.try_wait() {
+            return Some(s.code().unwrap_or(-1));
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let _ = child.kill();
+    let _ = child.wait();
+    None
+}
+
+/// Polls `f` every 50 ms for at most `limit`; whether it became true.
+pub fn wait_for(limit: Duration, mut f: impl FnMut() -> bool) -> bool {
+    let end = Instant::now() + limit;
+    while Instant::now() < end {
+        if f() {
+            return true;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    f()
+}
+
+/// SIGINT to `child` (the node's clean stop), then a bounded wait; its exit code.
+pub fn interrupt(child: &mut Child) -> Option<i32> {
+    let _ = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status();
+    wait_exit(child, Duration::from_secs(30))
+}
+
+/// The text of a log file (empty if unreadable).
+pub fn read(log: &Path) -> String {
+    fs::read_to_string(log).unwrap_or_default()
+}

@@ -1,0 +1,450 @@
+//! The node on SROS2 against RustDDS peers (ros2-client with security), in a private network
+//! namespace (`tests/netns_run.sh`, domain 61): with a keystore made by `quartic_gait security`,
+//!
+//! - the node starts secured (Enforce) and says which enclave is in force;
+//! - an authorized peer (`/quartic_gait_commander`) receives `leg_force` and `gait_state`, and
+//!   its `cmd_vel` changes the commanded speed;
+//! - a peer with a certificate of another CA, a peer without a `cmd_vel` publish grant
+//!   (`/quartic_gait_observer`) and an unsecured peer get no `leg_force` (the first and last) and
+//!   their `cmd_vel` has no effect: the commanded speed stays the authorized one, and the node's
+//!   tick stream stays contiguous;
+//! - on the wire (tcpdump on the namespace's loopback) the secure run carries no plaintext
+//!   `gait_state`: the bytes of a distinctive `gravity` value are in no packet, while they are in
+//!   an unsecured run's packets;
+//! - `ROS_SECURITY_STRATEGY` unset (Permissive) with an unusable enclave: the node runs
+//!   unsecured after one warning; without `ROS_SECURITY_ENABLE` nothing changes.
+//!
+//! Every wait is bounded; every process started is stopped. The netns part is the ignored test
+//! `secure_graph_in_namespace`, run by `secure_graph` through `netns_run.sh`.
+#![cfg(feature = "security")]
+
+#[path = "common/secure.rs"]
+mod secure;
+
+use std::net::Ipv4Addr;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use quartic_gait::node::qos;
+use quartic_gait::ros::msg::geometry_msgs::{Twist, Vector3, WrenchStamped};
+use quartic_gait::ros::msg::quartic_gait::GaitState;
+use quartic_gait::telemetry::topics;
+use ros2_client::dds::rustdds::{DomainParticipantBuilder, DomainParticipantSecurityConfigFiles};
+use ros2_client::{Context, MessageTypeName, Name, NodeName, NodeOptions, Publisher, Subscription};
+use secure::*;
+
+const DOMAIN: u16 = 61;
+/// A `gravity` no other field carries: its 8 bytes mark a plaintext `gait_state` on the wire.
+const GRAVITY: f64 = 9.812_345_678_9;
+const AUTHORIZED_SPEED: f64 = 5.3;
+const ROGUE_SPEED: f64 = 4.9;
+
+#[test]
+fn secure_graph() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let status = Command::new("timeout")
+        .args(["-k", "10", "900"])
+        .arg(format!("{root}/tests/netns_run.sh"))
+        .arg(std::env::current_exe().unwrap())
+        .args([
+            "secure_graph_in_namespace",
+            "--exact",
+            "--ignored",
+            "--nocapture",
+            "--test-threads=1",
+        ])
+        .status()
+        .expect("run tests/netns_run.sh");
+    assert!(status.success(), "secure graph test failed: {status}");
+}
+
+/// A RustDDS participant on loopback, secured by `enclave` if given, with one ROS node.
+struct Peer {
+    node: ros2_client::Node,
+    _ctx: Context,
+}
+
+impl Peer {
+    fn new(name: &str, enclave: Option<&Path>) -> Result<Self, String> {
+        let mut b = DomainParticipantBuilder::new(DOMAIN).with_only_networks([Ipv4Addr::LOCALHOST]);
+        if let Some(dir) = enclave {
+            b = b.builtin_security(
+                DomainParticipantSecurityConfigFiles::with_ros_default_names(dir, String::new()),
+            );
+        }
+        let dp = b.build().map_err(|e| format!("participant: {e:?}"))?;
+        let ctx = Context::from_domain_participant(dp).map_err(|e| format!("context: {e:?}"))?;
+        let node = ctx
+            .new_node(
+                NodeName::new("/", name).unwrap(),
+                NodeOptions::new().enable_rosout(false),
+            )
+            .map_err(|e| format!("node: {e:?}"))?;
+        Ok(Self { node, _ctx: ctx })
+    }
+
+    fn topic<M>(
+        &self,
+        spec: &topics::TopicSpec<M>,
+        pkg: &str,
+        ty: &str,
+    ) -> Result<ros2_client::dds::rustdds::Topic, String> {
+        self.node
+            .create_topic(
+                &Name::new("/", spec.name).unwrap(),
+                MessageTypeName::new(pkg, ty),
+                &qos::profile(spec.qos),
+            )
+            .map_err(|e| format!("topic {}: {e:?}", spec.name))
+    }
+
+    fn sub<M: ros2_client::Message + 'static>(
+        &mut self,
+        spec: &topics::TopicSpec<M>,
+        pkg: &str,
+        ty: &str,
+    ) -> Result<Subscription<M>, String> {
+        let t = self.topic(spec, pkg, ty)?;
+        self.node
+            .create_subscription(&t, Some(qos::profile(spec.qos)))
+            .map_err(|e| format!("reader {}: {e:?}", spec.name))
+    }
+
+    fn publisher<M: ros2_client::Message>(
+        &mut self,
+        spec: &topics::TopicSpec<M>,
+        pkg: &str,
+        ty: &str,
+    ) -> Result<Publisher<M>, String> {
+        let t = self.topic(spec, pkg, ty)?;
+        self.node
+            .create_publisher(&t, Some(qos::profile(spec.qos)))
+            .map_err(|e| format!("writer {}: {e:?}", spec.name))
+    }
+}
+
+fn twist(speed: f64) -> Twist {
+    Twist {
+        linear: Vector3 {
+            x: speed,
+            y: 0.0,
+            z: 0.0,
+        },
+        angular: Vector3::default(),
+    }
+}
+
+/// Takes everything waiting; the last sample, if any, and how many.
+fn drain<M: 'static>(s: &Subscription<M>) -> (Option<M>, usize) {
+    let (mut last, mut n) = (None, 0);
+    while let Ok(Some((m, _))) = s.take() {
+        last = Some(m);
+        n += 1;
+    }
+    (last, n)
+}
+
+/// tcpdump on the namespace's loopback into `file` (UDP only), started before the node.
+fn capture(file: &Path, log: &Path) -> Child {
+    let mut c = Command::new("tcpdump")
+        .args(["-i", "lo", "-U", "-n", "-w"])
+        .arg(file)
+        .arg("udp")
+        .stdout(Stdio::null())
+        .stderr(std::fs::File::create(log).unwrap())
+        .spawn()
+        .expect("tcpdump (apt-get install tcpdump)");
+    let started = wait_for(Duration::from_secs(20), || {
+        read(log).contains("listening on")
+    });
+    if !started {
+        let _ = c.kill();
+        panic!("tcpdump did not start: {}", read(log));
+    }
+    c
+}
+
+fn stop_capture(mut c: Child) {
+    let _ = Command::new("kill")
+        .args(["-TERM", &c.id().to_string()])
+        .status();
+    if wait_exit(&mut c, Duration::from_secs(20)).is_none() {
+        eprintln!("tcpdump killed");
+    }
+}
+
+fn contains(hay: &[u8], needle: &[u8]) -> bool {
+    hay.windows(needle.len()).any(|w| w == needle)
+}
+
+fn summary(log: &str) -> serde_json::Value {
+    log.lines()
+        .find_map(|l| l.strip_prefix("QG_SUMMARY "))
+        .and_then(|j| serde_json::from_str(j).ok())
+        .unwrap_or(serde_json::Value::Null)
+}
+
+struct Run {
+    dir: PathBuf,
+    children: Vec<Child>,
+}
+
+impl Drop for Run {
+    fn drop(&mut self) {
+        for c in &mut self.children {
+            let _ = c.kill();
+            let _ = c.wait();
+        }
+    }
+}
+
+fn start_node(run: &mut Run, tag: &str, secure_env: &[(&str, &str)]) -> PathBuf {
+    let log = run.dir.join(format!("{tag}.log"));
+    let gravity = format!("gravity:={GRAVITY}");
+    let mut c = node_command(DOMAIN, &["--ros-args", "-p", &gravity], &log);
+    for (k, v) in secure_env {
+        c.env(k, v);
+    }
+    run.children.push(c.spawn().unwrap());
+    log
+}
+
+fn stop_node(run: &mut Run, log: &Path) -> serde_json::Value {
+    let mut child = run.children.pop().unwrap();
+    let code = interrupt(&mut child);
+    let text = read(log);
+    assert_eq!(code, Some(0), "node exit: {text}");
+    summary(&text)
+}
+
+/// The unauthorized peer `name`: publishes `cmd_vel` = ROGUE_SPEED for a few seconds and counts
+/// the `leg_force` samples it gets. (`cmd_vel` writer created?, samples).
+fn rogue(name: &str, enclave: Option<&Path>) -> (Result<(), String>, usize) {
+    let mut p = match Peer::new(name, enclave) {
+        Ok(p) => p,
+        Err(e) => return (Err(e), 0),
+    };
+    let lf = p.sub(&topics::LEG_FORCE, "geometry_msgs", "WrenchStamped");
+    let pubr = p.publisher(&topics::CMD_VEL, "geometry_msgs", "Twist");
+    let end = Instant::now() + Duration::from_secs(8);
+    let mut got = 0;
+    while Instant::now() < end {
+        if let Ok(w) = &pubr {
+            let _ = w.publish(twist(ROGUE_SPEED));
+        }
+        if let Ok(s) = &lf {
+            got += drain::<WrenchStamped>(s).1;
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    (pubr.map(|_| ()), got)
+}
+
+#[test]
+#[ignore = "run inside a private network namespace by `secure_graph`"]
+fn secure_graph_in_namespace() {
+    let dir = scratch("graph");
+    let ks = dir.join("ks");
+    keystore(
+        &ks,
+        DOMAIN,
+        &[
+            "/quartic_gait_node",
+            "/quartic_gait_commander",
+            "/quartic_gait_observer",
+        ],
+    );
+    let other = dir.join("other");
+    keystore(&other, DOMAIN, &["/quartic_gait_commander"]);
+    let enclave = |k: &Path, e: &str| k.join("enclaves").join(e);
+    let mut run = Run {
+        dir: dir.clone(),
+        children: Vec::new(),
+    };
+    let marker = GRAVITY.to_le_bytes();
+
+    // Secure run, captured.
+    let pcap_secure = dir.join("secure.pcap");
+    let cap = capture(&pcap_secure, &dir.join("tcpdump_secure.log"));
+    let ks_s = ks.to_str().unwrap().to_string();
+    let log = start_node(
+        &mut run,
+        "secure",
+        &[
+            ("ROS_SECURITY_ENABLE", "true"),
+            ("ROS_SECURITY_STRATEGY", "Enforce"),
+            ("ROS_SECURITY_KEYSTORE", &ks_s),
+        ],
+    );
+    assert!(
+        wait_for(Duration::from_secs(60), || read(&log)
+            .contains("enclave /quartic_gait_node in force")),
+        "the node did not say its enclave: {}",
+        read(&log)
+    );
+    let mut cmd = Peer::new(
+        "quartic_gait_commander",
+        Some(&enclave(&ks, "quartic_gait_commander")),
+    )
+    .unwrap();
+    let lf = cmd
+        .sub(&topics::LEG_FORCE, "geometry_msgs", "WrenchStamped")
+        .unwrap();
+    let gs = cmd
+        .sub(&topics::GAIT_STATE, "quartic_gait", "GaitState")
+        .unwrap();
+    let vel = cmd
+        .publisher(&topics::CMD_VEL, "geometry_msgs", "Twist")
+        .unwrap();
+    let t0 = Instant::now();
+    let mut leg_force = 0;
+    let mut state: Option<GaitState> = None;
+    let flowing = wait_for(Duration::from_secs(90), || {
+        leg_force += drain::<WrenchStamped>(&lf).1;
+        if let (Some(s), _) = drain(&gs) {
+            state = Some(s);
+        }
+        leg_force > 0 && state.is_some()
+    });
+    assert!(
+        flowing,
+        "authorized peer got {leg_force} leg_force, state {state:?}: {}",
+        read(&log)
+    );
+    let matched_s = t0.elapsed().as_secs_f64();
+    let before = state.clone().unwrap();
+    assert_eq!(before.gravity, GRAVITY);
+    let commanded = wait_for(Duration::from_secs(60), || {
+        let _ = vel.publish(twist(AUTHORIZED_SPEED));
+        if let (Some(s), _) = drain(&gs) {
+            state = Some(s);
+        }
+        state
+            .as_ref()
+            .is_some_and(|s| s.commanded_speed == AUTHORIZED_SPEED)
+    });
+    assert!(
+        commanded,
+        "cmd_vel of the authorized peer had no effect: {state:?}"
+    );
+    eprintln!(
+        "authorized: first leg_force and gait_state {matched_s:.1} s after the peer started; commanded speed {} -> {}",
+        before.commanded_speed, AUTHORIZED_SPEED
+    );
+
+    let (w, got) = rogue(
+        "quartic_gait_commander",
+        Some(&enclave(&other, "quartic_gait_commander")),
+    );
+    eprintln!("other CA: cmd_vel writer {w:?}, leg_force samples {got}");
+    assert_eq!(got, 0, "a peer of another CA got leg_force");
+    let (w, got) = rogue(
+        "quartic_gait_observer",
+        Some(&enclave(&ks, "quartic_gait_observer")),
+    );
+    eprintln!("no cmd_vel grant: cmd_vel writer {w:?}, leg_force samples {got} (it may read)");
+    let (w, got) = rogue("unsecured_peer", None);
+    eprintln!("unsecured: cmd_vel writer {w:?}, leg_force samples {got}");
+    assert_eq!(got, 0, "an unsecured peer got leg_force");
+    // The commanded speed is still the authorized one, in fresh samples.
+    let _ = drain(&gs);
+    let mut fresh = 0;
+    let ok = wait_for(Duration::from_secs(30), || {
+        let (s, n) = drain(&gs);
+        fresh += n;
+        if s.is_some() {
+            state = s;
+        }
+        fresh >= 100
+    });
+    assert!(ok, "the authorized peer lost gait_state");
+    let after = state.clone().unwrap();
+    assert_eq!(
+        after.commanded_speed, AUTHORIZED_SPEED,
+        "an unauthorized cmd_vel changed the gait"
+    );
+    drop((lf, gs, vel, cmd));
+    let s = stop_node(&mut run, &log);
+    stop_capture(cap);
+    eprintln!("secure run summary: {s}");
+    assert_eq!(s["contiguous"], serde_json::Value::Bool(true), "{s}");
+    let secure_bytes = std::fs::read(&pcap_secure).unwrap();
+    eprintln!("secure capture: {} bytes", secure_bytes.len());
+    assert!(secure_bytes.len() > 100_000, "the capture saw the traffic");
+    assert!(
+        !contains(&secure_bytes, &marker),
+        "plaintext gait_state in the secure run's packets"
+    );
+    let text = read(&log);
+    assert_eq!(text.matches("security:").count(), 1, "{text}");
+
+    // Unsecured run (no ROS_SECURITY_ENABLE): unchanged behaviour, plaintext on the wire.
+    let pcap_plain = dir.join("plain.pcap");
+    let cap = capture(&pcap_plain, &dir.join("tcpdump_plain.log"));
+    let log = start_node(&mut run, "plain", &[]);
+    let mut p = Peer::new("unsecured_peer", None).unwrap();
+    let gs = p
+        .sub(&topics::GAIT_STATE, "quartic_gait", "GaitState")
+        .unwrap();
+    let mut n = 0;
+    assert!(
+        wait_for(Duration::from_secs(90), || {
+            n += drain(&gs).1;
+            n >= 100
+        }),
+        "unsecured: no gait_state"
+    );
+    drop((gs, p));
+    let s = stop_node(&mut run, &log);
+    stop_capture(cap);
+    let text = read(&log);
+    assert!(
+        !text.contains("security"),
+        "no security line without ROS_SECURITY_ENABLE: {text}"
+    );
+    assert_eq!(s["contiguous"], serde_json::Value::Bool(true), "{s}");
+    let plain = std::fs::read(&pcap_plain).unwrap();
+    assert!(
+        contains(&plain, &marker),
+        "the unsecured run's gait_state should be plaintext"
+    );
+    eprintln!("unsecured capture: {} bytes, marker present", plain.len());
+
+    // Permissive (strategy unset) with an enclave that does not exist: unsecured, one warning.
+    let log = start_node(
+        &mut run,
+        "permissive",
+        &[
+            ("ROS_SECURITY_ENABLE", "true"),
+            ("ROS_SECURITY_KEYSTORE", &ks_s),
+            ("ROS_SECURITY_ENCLAVE_OVERRIDE", "/nobody"),
+        ],
+    );
+    let mut p = Peer::new("unsecured_peer", None).unwrap();
+    let gs = p
+        .sub(&topics::GAIT_STATE, "quartic_gait", "GaitState")
+        .unwrap();
+    let mut n = 0;
+    assert!(
+        wait_for(Duration::from_secs(90), || {
+            n += drain(&gs).1;
+            n >= 10
+        }),
+        "permissive: no gait_state: {}",
+        read(&log)
+    );
+    drop((gs, p));
+    let _ = stop_node(&mut run, &log);
+    let text = read(&log);
+    assert_eq!(
+        text.matches("running UNSECURED").count(),
+        1,
+        "one warning: {text}"
+    );
+    assert!(
+        text.contains("enclaves/nobody: enclave directory missing"),
+        "{text}"
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
