@@ -136,7 +136,7 @@ fn twist(speed: f64) -> Twist {
 }
 
 /// Takes everything waiting; the last sample, if any, and how many.
-fn drain<M: 'static>(s: &Subscription<M>) -> (Option<M>, usize) {
+fn drain<M: 'static + serde::de::DeserializeOwned>(s: &Subscription<M>) -> (Option<M>, usize) {
     let (mut last, mut n) = (None, 0);
     while let Ok(Some((m, _))) = s.take() {
         last = Some(m);

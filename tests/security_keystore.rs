@@ -202,7 +202,7 @@ fn enforce_refuses_each_bad_enclave_with_status_2_and_the_file() {
     let other = dir.join("other");
     keystore(&other, 9, &["/quartic_gait_node"]);
     let now = chrono::Utc::now().timestamp();
-    let node_dir = "enclaves/quartic_gait_node";
+    const NODE_DIR: &str = "enclaves/quartic_gait_node";
 
     // Each case: a fresh copy of the good keystore, one fault, the file and words expected.
     type Break = Box<dyn Fn(&Path)>;
@@ -233,7 +233,7 @@ fn enforce_refuses_each_bad_enclave_with_status_2_and_the_file() {
                 let other = other.clone();
                 move |ks: &Path| {
                     for f in ["cert.pem", "key.pem"] {
-                        fs::copy(other.join(node_dir).join(f), ks.join(node_dir).join(f)).unwrap();
+                        fs::copy(other.join(NODE_DIR).join(f), ks.join(NODE_DIR).join(f)).unwrap();
                     }
                 }
             }),
@@ -299,7 +299,7 @@ fn enforce_refuses_each_bad_enclave_with_status_2_and_the_file() {
                 for f in ["permissions.xml", "permissions.p7s"] {
                     fs::copy(
                         ks.join("enclaves/quartic_gait_commander").join(f),
-                        ks.join(node_dir).join(f),
+                        ks.join(NODE_DIR).join(f),
                     )
                     .unwrap();
                 }
@@ -321,7 +321,7 @@ fn enforce_refuses_each_bad_enclave_with_status_2_and_the_file() {
                     &spec,
                 )
                 .unwrap();
-                sign_into(ks, &xml, &ks.join(node_dir).join("permissions.p7s"));
+                sign_into(ks, &xml, &ks.join(NODE_DIR).join("permissions.p7s"));
             }),
             "permissions.p7s",
             "is valid from 2020-01-01 00:00:00 UTC to 2021-01-01",
@@ -348,7 +348,7 @@ fn enforce_refuses_each_bad_enclave_with_status_2_and_the_file() {
         (
             "encrypted key",
             Box::new(|ks| {
-                let k = ks.join(node_dir).join("key.pem");
+                let k = ks.join(NODE_DIR).join("key.pem");
                 let enc = ks.join("enc.pem");
                 let (ok, out) = openssl(&[
                     "pkcs8",
@@ -374,8 +374,8 @@ fn enforce_refuses_each_bad_enclave_with_status_2_and_the_file() {
                 let other = other.clone();
                 move |ks: &Path| {
                     fs::copy(
-                        other.join(node_dir).join("key.pem"),
-                        ks.join(node_dir).join("key.pem"),
+                        other.join(NODE_DIR).join("key.pem"),
+                        ks.join(NODE_DIR).join("key.pem"),
                     )
                     .unwrap();
                 }

@@ -147,7 +147,7 @@ pub fn resolve(startup: &Startup, dds: &DdsEnv, env: &SecurityEnv) -> Result<Sec
     let fail = |why: String| -> Result<Security, NodeError> {
         if env.enforce {
             Err(NodeError::Security(format!(
-                "ROS_SECURITY_STRATEGY=Enforce: refusing to start unsecured: {why}"
+                "ROS_SECURITY_STRATEGY=Enforce, not starting: {why}"
             )))
         } else {
             Ok(Security::Unsecured(format!(

@@ -117,7 +117,7 @@ pub fn subject_string(cert: &X509Ref) -> String {
         .entries()
         .map(|e| {
             let k = e.object().nid().short_name().unwrap_or("?").to_string();
-            let v = e.data().to_string();
+            let v = e.data().to_string().unwrap_or_default();
             format!("{k}={v}")
         })
         .collect::<Vec<_>>()

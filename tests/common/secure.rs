@@ -42,14 +42,18 @@ pub fn policy() -> PathBuf {
     manifest_dir().join("params/quartic_gait_policy.xml")
 }
 
-/// A keystore at `dir` for `domain` with the given enclaves, permissions from the shipped policy.
+/// A keystore at `dir` for `domain` with the given enclaves: permissions from the shipped
+/// policy for the enclaves it names, SROS2's default (allow all) for the others.
 pub fn keystore(dir: &Path, domain: u16, enclaves: &[&str]) {
     let d = dir.to_str().unwrap();
     security_cli(&["create-keystore", d], domain);
     let p = policy();
+    let named = quartic_gait::security::policy::enclaves(&fs::read_to_string(&p).unwrap()).unwrap();
     for e in enclaves {
         security_cli(&["create-enclave", d, e], domain);
-        security_cli(&["create-permission", d, e, p.to_str().unwrap()], domain);
+        if named.iter().any(|n| n == e) {
+            security_cli(&["create-permission", d, e, p.to_str().unwrap()], domain);
+        }
     }
 }
 
