@@ -174,6 +174,30 @@ fn stop_capture(mut c: Child) {
     }
 }
 
+/// CPU seconds (user + system) of process `pid` so far, from `/proc/<pid>/stat`.
+fn cpu_seconds(pid: u32) -> f64 {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap_or_default();
+    let after = stat.rsplit_once(')').map_or("", |(_, r)| r);
+    let f: Vec<f64> = after
+        .split_whitespace()
+        .map(|x| x.parse().unwrap_or(0.0))
+        .collect();
+    // utime and stime, in clock ticks of 1/100 s (USER_HZ on Linux).
+    (f.get(11).copied().unwrap_or(0.0) + f.get(12).copied().unwrap_or(0.0)) / 100.0
+}
+
+/// The node's CPU use over a 10 s window while `drain` keeps reading (a figure, not asserted).
+fn cpu_window(run: &Run, mut drain: impl FnMut() -> usize) -> (f64, usize) {
+    let pid = run.children.last().map_or(0, |c| c.id());
+    let (c0, t0) = (cpu_seconds(pid), Instant::now());
+    let mut n = 0;
+    while t0.elapsed() < Duration::from_secs(10) {
+        n += drain();
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    ((cpu_seconds(pid) - c0) / t0.elapsed().as_secs_f64(), n)
+}
+
 fn contains(hay: &[u8], needle: &[u8]) -> bool {
     hay.windows(needle.len()).any(|w| w == needle)
 }
@@ -333,6 +357,13 @@ fn secure_graph_in_namespace() {
         before.commanded_speed, AUTHORIZED_SPEED
     );
 
+    let (cpu, n) = cpu_window(&run, || {
+        drain::<WrenchStamped>(&lf).1 + drain::<GaitState>(&gs).1
+    });
+    eprintln!(
+        "FIGURE secure: node CPU {:.1} % of one core over 10 s, the peer read {n} leg_force + gait_state samples",
+        cpu * 100.0
+    );
     let (w, got) = rogue(
         "quartic_gait_commander",
         Some(&enclave(&other, "quartic_gait_commander")),
@@ -384,19 +415,30 @@ fn secure_graph_in_namespace() {
     let cap = capture(&pcap_plain, &dir.join("tcpdump_plain.log"));
     let log = start_node(&mut run, "plain", &[]);
     let mut p = Peer::new("unsecured_peer", None).unwrap();
+    let lf = p
+        .sub(&topics::LEG_FORCE, "geometry_msgs", "WrenchStamped")
+        .unwrap();
     let gs = p
         .sub(&topics::GAIT_STATE, "quartic_gait", "GaitState")
         .unwrap();
     let mut n = 0;
     assert!(
         wait_for(Duration::from_secs(90), || {
-            n += drain(&gs).1;
+            n += drain::<GaitState>(&gs).1;
             n >= 100
         }),
         "unsecured: no gait_state"
     );
-    drop((gs, p));
+    let (cpu, n) = cpu_window(&run, || {
+        drain::<WrenchStamped>(&lf).1 + drain::<GaitState>(&gs).1
+    });
+    eprintln!(
+        "FIGURE unsecured: node CPU {:.1} % of one core over 10 s, the peer read {n} leg_force + gait_state samples",
+        cpu * 100.0
+    );
+    drop((lf, gs, p));
     let s = stop_node(&mut run, &log);
+    eprintln!("unsecured run summary: {s}");
     stop_capture(cap);
     let text = read(&log);
     assert!(
