@@ -28,7 +28,7 @@ pub enum SecurityCommand {
         #[arg(long)]
         domain_id: Option<u16>,
     },
-    /// An enclave: key, certificate CN=<name>, and allow-all permissions (SROS2's default).
+    /// An enclave: key, certificate `CN=NAME`, and allow-all permissions (SROS2's default).
     CreateEnclave {
         /// Keystore directory.
         dir: PathBuf,
@@ -38,7 +38,7 @@ pub enum SecurityCommand {
         #[arg(long)]
         domain_id: Option<u16>,
     },
-    /// Permissions of an enclave from an SROS2 policy file (its <enclave path="NAME">).
+    /// Permissions of an enclave from an SROS2 policy file (its `<enclave path="NAME">`).
     CreatePermission {
         /// Keystore directory.
         dir: PathBuf,

@@ -107,10 +107,8 @@ pub fn own_topics(startup: &Startup) -> Vec<(bool, String)> {
     for row in topics::table() {
         out.push((row.direction == Direction::Publish, resolve(row.name)));
     }
-    for t in ["ros_discovery_info"] {
-        out.push((true, t.into()));
-        out.push((false, t.into()));
-    }
+    out.push((true, "ros_discovery_info".into()));
+    out.push((false, "ros_discovery_info".into()));
     out.push((true, "rt/rosout".into()));
     out.push((true, "rt/parameter_events".into()));
     let mut services: Vec<&str> = vec![

@@ -75,10 +75,8 @@ fn write(path: &Path, bytes: &[u8]) -> Result<(), String> {
 
 /// A relative symlink `dst -> src`, replaced if it points elsewhere (sros2 `create_symlink`).
 fn symlink(src: &Path, dst: &Path) -> Result<(), String> {
-    if let Ok(cur) = fs::read_link(dst) {
-        if cur == src {
-            return Ok(());
-        }
+    if fs::read_link(dst).is_ok_and(|cur| cur == src) {
+        return Ok(());
     }
     if dst.symlink_metadata().is_ok() {
         fs::remove_file(dst).map_err(io(dst))?;
