@@ -114,12 +114,24 @@ pub(crate) struct DdsSink {
     counters: Arc<IoCounters>,
     log: Logger,
     active: Arc<AtomicBool>,
+    /// Whether a publish error was logged: the first one is, with its cause (the count is in
+    /// the summary and `/diagnostics`), so a failing writer is explained once, not per tick.
+    error_logged: bool,
 }
 
 impl DdsSink {
-    fn count_error<T, E>(&self, r: Result<T, E>) {
-        if r.is_err() {
+    fn count_error<T, E: std::fmt::Debug>(&mut self, r: Result<T, E>) {
+        if let Err(e) = r {
             self.counters.publish_errors.fetch_add(1, Ordering::Relaxed);
+            if !self.error_logged {
+                self.error_logged = true;
+                let mut why = format!("{e:?}");
+                why.truncate(300);
+                self.log.log(
+                    LogLevel::Warn,
+                    &format!("a publish failed (logged once; counted as publish_errors): {why}"),
+                );
+            }
         }
     }
 
@@ -210,6 +222,7 @@ impl PublishLoop {
                 counters,
                 log,
                 active,
+                error_logged: false,
             },
             drain,
             control,
