@@ -408,6 +408,9 @@ fn secure_graph_in_namespace() {
         "plaintext gait_state in the secure run's packets"
     );
     let text = read(&log);
+    for l in text.lines().filter(|l| l.starts_with("[WARN]")) {
+        eprintln!("secure run, node: {l}");
+    }
     assert_eq!(text.matches("security:").count(), 1, "{text}");
 
     // Unsecured run (no ROS_SECURITY_ENABLE): unchanged behaviour, plaintext on the wire.

@@ -297,6 +297,13 @@ mod tests {
     }
 
     #[test]
+    fn enclave_flag_last_wins() {
+        let a = parse_ros_args(&args("--ros-args -e /a --enclave /b/c")).unwrap();
+        assert_eq!(a.enclave.as_deref(), Some("/b/c"));
+        assert!(parse_ros_args(&args("--ros-args --enclave")).is_err());
+    }
+
+    #[test]
     fn sections_and_user_args() {
         let a = parse_ros_args(&args(
             "prog run --ros-args -p mass:=60 --params-file a.yaml -- --steps 3 \
