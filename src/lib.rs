@@ -14,7 +14,7 @@
 //! Each module imports only those before it in the chain
 //! `math → model → integrate → sim → analysis → rt → telemetry → node, bag`; `ros` (pure
 //! interface types) and `params` import nothing of the crate, `config` only `model` and
-//! `params`, `plot` only `model` and `analysis`; `cli` sits on top, and nothing imports `cli`
+//! `params`, `plot` only `model` and `analysis`, `security` only `params`; `cli` sits on top, and nothing imports `cli`
 //! or `node` (ARCHITECTURE.md has the details).
 //!
 //! - [`math`]: fixed-size vector aliases and Brent root finding.
@@ -31,6 +31,8 @@
 //! - [`ros`]: ROS 2 interface types without middleware: message structs, CDR, QoS, `.msg`
 //!   parsing, REP-2011 type hashes.
 //! - [`node`] (feature `ros`): the ROS 2 node on ros2-client: parameters, lifecycle, threads.
+//! - `security` (feature `security`): SROS2 keystores in `ros2 security`'s layout and the
+//!   enclave check the node runs before DDS.
 //! - [`bag`]: rosbag2 (MCAP) writing and the offline recording of the node's topics.
 //! - [`params`]: ROS 2 parameter files, `-p` overrides, `--ros-args` and remapping.
 //! - [`config`]: the running-model parameters read from parameter sources.

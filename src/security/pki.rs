@@ -111,13 +111,20 @@ pub fn iso(t: DateTime<Utc>) -> String {
     t.format("%Y-%m-%dT%H:%M:%S").to_string()
 }
 
-/// The certificate's subject as `CN=…,O=…` (short names, in order).
+/// The certificate's subject as `CN=…,O=…` (short names, in order; `,` and `\` in values
+/// escaped as RFC 4514 does).
 pub fn subject_string(cert: &X509Ref) -> String {
     cert.subject_name()
         .entries()
         .map(|e| {
             let k = e.object().nid().short_name().unwrap_or("?").to_string();
-            let v = e.data().to_string().unwrap_or_default();
+            // RFC 4514 escaping of the separators, so the pairs split back unchanged.
+            let v = e
+                .data()
+                .to_string()
+                .unwrap_or_default()
+                .replace('\\', "\\\\")
+                .replace(',', "\\,");
             format!("{k}={v}")
         })
         .collect::<Vec<_>>()
