@@ -145,10 +145,21 @@ fn drain<M: 'static + serde::de::DeserializeOwned>(s: &Subscription<M>) -> (Opti
     (last, n)
 }
 
+/// A running tcpdump; killed when dropped (a failing assertion must not leave it running).
+struct Capture(Child);
+
+impl Drop for Capture {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
 /// tcpdump on the namespace's loopback into `file` (UDP only), started before the node.
-fn capture(file: &Path, log: &Path) -> Child {
+/// `-Z root`: it writes the file in our scratch directory without dropping privileges.
+fn capture(file: &Path, log: &Path) -> Capture {
     let mut c = Command::new("tcpdump")
-        .args(["-i", "lo", "-U", "-n", "-w"])
+        .args(["-i", "lo", "-U", "-n", "-Z", "root", "-w"])
         .arg(file)
         .arg("udp")
         .stdout(Stdio::null())
@@ -162,14 +173,15 @@ fn capture(file: &Path, log: &Path) -> Child {
         let _ = c.kill();
         panic!("tcpdump did not start: {}", read(log));
     }
-    c
+    Capture(c)
 }
 
-fn stop_capture(mut c: Child) {
+/// SIGTERM (tcpdump flushes its file), a bounded wait, then the drop kills it if need be.
+fn stop_capture(mut c: Capture) {
     let _ = Command::new("kill")
-        .args(["-TERM", &c.id().to_string()])
+        .args(["-TERM", &c.0.id().to_string()])
         .status();
-    if wait_exit(&mut c, Duration::from_secs(20)).is_none() {
+    if wait_exit(&mut c.0, Duration::from_secs(20)).is_none() {
         eprintln!("tcpdump killed");
     }
 }
@@ -439,9 +451,29 @@ fn secure_graph_in_namespace() {
         "FIGURE unsecured: node CPU {:.1} % of one core over 10 s, the peer read {n} leg_force + gait_state samples",
         cpu * 100.0
     );
+    // A reliable reader of leg_force that leaves without being read to the end, as the observer
+    // does in the secure run: do the node's publish errors (counted, not asserted) follow it?
+    {
+        let mut q = Peer::new("leaving_peer", None).unwrap();
+        let l = q
+            .sub(&topics::LEG_FORCE, "geometry_msgs", "WrenchStamped")
+            .unwrap();
+        let mut got = 0;
+        wait_for(Duration::from_secs(5), || {
+            got += drain::<WrenchStamped>(&l).1;
+            false
+        });
+        eprintln!("leaving peer read {got} leg_force samples, then left");
+    }
+    let _ = cpu_window(&run, || {
+        drain::<WrenchStamped>(&lf).1 + drain::<GaitState>(&gs).1
+    });
     drop((lf, gs, p));
     let s = stop_node(&mut run, &log);
     eprintln!("unsecured run summary: {s}");
+    for l in read(&log).lines().filter(|l| l.starts_with("[WARN]")) {
+        eprintln!("unsecured run, node: {l}");
+    }
     stop_capture(cap);
     let text = read(&log);
     assert!(
