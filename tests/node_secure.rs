@@ -277,6 +277,34 @@ fn rogue(name: &str, enclave: Option<&Path>) -> (Result<(), String>, usize) {
     (pubr.map(|_| ()), got)
 }
 
+/// A copy of the observer's enclave whose governance has a first topic rule for `rt/cmd_vel`
+/// without write access control (DDS Security §9.4.1.2.5), signed by the keystore's CA.
+fn lax_observer(ks: &Path, dir: &Path) -> PathBuf {
+    use quartic_gait::security::{keystore, pki};
+    let src = ks.join("enclaves/quartic_gait_observer");
+    std::fs::create_dir_all(dir).unwrap();
+    for f in quartic_gait::security::check::ENCLAVE_FILES {
+        std::fs::copy(src.join(f), dir.join(f)).unwrap();
+    }
+    let rule = "<topic_rule>\n          <topic_expression>rt/cmd_vel</topic_expression>\n          \
+        <enable_discovery_protection>true</enable_discovery_protection>\n          \
+        <enable_liveliness_protection>true</enable_liveliness_protection>\n          \
+        <enable_read_access_control>true</enable_read_access_control>\n          \
+        <enable_write_access_control>false</enable_write_access_control>\n          \
+        <metadata_protection_kind>ENCRYPT</metadata_protection_kind>\n          \
+        <data_protection_kind>ENCRYPT</data_protection_kind>\n        </topic_rule>\n        <topic_rule>";
+    let gov = keystore::governance_xml(DOMAIN).replacen("<topic_rule>", rule, 1);
+    let pem = |f: &str| std::fs::read(ks.join(f)).unwrap();
+    let ca = openssl::x509::X509::from_pem(&pem("public/ca.cert.pem")).unwrap();
+    let key = openssl::pkey::PKey::private_key_from_pem(&pem("private/ca.key.pem")).unwrap();
+    std::fs::write(
+        dir.join("governance.p7s"),
+        pki::smime_sign(&ca, &key, gov.as_bytes()).unwrap(),
+    )
+    .unwrap();
+    dir.to_path_buf()
+}
+
 #[test]
 #[ignore = "run inside a private network namespace by `secure_graph`"]
 fn secure_graph_in_namespace() {
@@ -387,6 +415,18 @@ fn secure_graph_in_namespace() {
         Some(&enclave(&ks, "quartic_gait_observer")),
     );
     eprintln!("no cmd_vel grant: cmd_vel writer {w:?}, leg_force samples {got} (it may read)");
+    assert!(
+        w.is_err(),
+        "RustDDS should refuse the observer a cmd_vel writer"
+    );
+    // The same observer with a governance of its own that turns write access control off for
+    // rt/cmd_vel (validly signed by the permissions CA): its RustDDS then creates the writer,
+    // and only the node's check of the remote permissions stands between it and the gait.
+    let lax = lax_observer(&ks, &dir.join("lax_observer"));
+    let (w, got) = rogue("quartic_gait_observer", Some(&lax));
+    eprintln!(
+        "no cmd_vel grant, own write check off: cmd_vel writer {w:?}, leg_force samples {got}"
+    );
     let (w, got) = rogue("unsecured_peer", None);
     eprintln!("unsecured: cmd_vel writer {w:?}, leg_force samples {got}");
     assert_eq!(got, 0, "an unsecured peer got leg_force");
