@@ -5,9 +5,10 @@
 //! - an authorized peer (`/quartic_gait_commander`) receives `leg_force` and `gait_state`, and
 //!   its `cmd_vel` changes the commanded speed;
 //! - a peer with a certificate of another CA, a peer without a `cmd_vel` publish grant
-//!   (`/quartic_gait_observer`) and an unsecured peer get no `leg_force` (the first and last) and
-//!   their `cmd_vel` has no effect: the commanded speed stays the authorized one, and the node's
-//!   tick stream stays contiguous;
+//!   (`/quartic_gait_observer`: RustDDS refuses it the writer; and again with a governance of
+//!   its own that lifts its write check, so that it does publish) and an unsecured peer get no
+//!   `leg_force` (the first and last) and their `cmd_vel` has no effect: the commanded speed
+//!   stays the authorized one, and the node's tick stream stays contiguous;
 //! - on the wire (tcpdump on the namespace's loopback) the secure run carries no plaintext
 //!   `gait_state`: the bytes of a distinctive `gravity` value are in no packet, while they are in
 //!   an unsecured run's packets;
