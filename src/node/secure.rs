@@ -2,7 +2,8 @@
 //! security on; `ROS_SECURITY_STRATEGY=Enforce` makes a missing or invalid enclave fatal, any
 //! other value (or none) is `Permissive`: run unsecured with a warning. The enclave is
 //! `ROS_SECURITY_ENCLAVE_OVERRIDE` if set, else `--ros-args --enclave NAME`, else the node's
-//! fully qualified name (what `ros2 run` gives a node without `--enclave`); it resolves to
+//! fully qualified name (issue 18's choice: rcl since Foxy defaults to the root enclave `/`,
+//! Dashing and Eloquent used the node's name; `--enclave /` gives rcl's); it resolves to
 //! `$ROS_SECURITY_KEYSTORE/enclaves/<enclave>`.
 //!
 //! Before RustDDS sees the enclave, [`crate::security::check`] checks it against what this node
