@@ -59,6 +59,8 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
+from anchor_lockstep import (Lockstep, NodeSilent, diag_values, odom_floats,  # noqa: E402,F401
+                             wrench_floats)
 from anchor_report import EVENT_COLS, ROBOT_COLS, TEMPLATE_COLS  # noqa: E402
 from cdr import ClockWriter, OdometryWriter, parse_gait_state  # noqa: E402
 from controller import (AnchorController, ForceReference, Gains, RobotModel,  # noqa: E402
@@ -91,10 +93,6 @@ class AnchorConfig:
     startup_timeout: float = 30.0    # wall s for discovery and the node's first gait_state
     node_timeout: float = 10.0       # wall s without the gait_state the next step needs
     gains: Gains = dataclasses.field(default_factory=Gains)
-
-
-class NodeSilent(RuntimeError):
-    """The template node stopped answering (no gait_state within the timeout)."""
 
 
 # ---------------------------------------------------------------------------------------------
@@ -244,29 +242,6 @@ def gait_event_floats(e) -> tuple:
             pc.z, vc.x, vc.y, vc.z)
 
 
-def odom_floats(m) -> tuple:
-    p, q, v, w = m.pose.pose.position, m.pose.pose.orientation, m.twist.twist.linear, \
-        m.twist.twist.angular
-    return (p.x, p.y, p.z, q.x, q.y, q.z, q.w, v.x, v.y, v.z, w.x, w.y, w.z)
-
-
-def wrench_floats(m) -> tuple:
-    f, t = m.wrench.force, m.wrench.torque
-    return (f.x, f.y, f.z, t.x, t.y, t.z)
-
-
-def diag_values(msg) -> dict:
-    """The key/values of the node's status in a DiagnosticArray."""
-    out = {}
-    for st in msg.status:
-        for kv in st.values:
-            out[kv.key] = kv.value
-        out["_level"] = int.from_bytes(st.level, "little") if isinstance(st.level, bytes) \
-            else int(st.level)
-        out["_message"] = st.message
-    return out
-
-
 # ---------------------------------------------------------------------------------------------
 # The run
 # ---------------------------------------------------------------------------------------------
@@ -383,11 +358,8 @@ def _run(cfg: AnchorConfig, io: RosIO, log) -> dict:
     rtrace = array.array("d")
     ttrace = array.array("d")
     events: list[tuple] = []
-    diags: list[dict] = []
-    nonfinite = {"gait_state": 0, "gait_events": 0, "leg_force": 0, "com_odom": 0}
-    received = {"gait_state": 0, "gait_events": 0, "leg_force": 0, "com_odom": 0,
-                "diagnostics": 0, "rosout_warn": 0}
-    rosout_warnings: list[str] = []
+    nonfinite = {"gait_state": 0, "gait_events": 0}
+    received = {"gait_state": 0, "gait_events": 0}
     bad = BadOdom(cfg.bad_odom)
     good_odom = 0
 
@@ -427,31 +399,8 @@ def _run(cfg: AnchorConfig, io: RosIO, log) -> dict:
             events.append(((stamp_to_ns(e.header.stamp) - T0_NS) * 1e-9, int(e.kind),
                            int(e.stride_index), p.x, p.z, v.x, v.z, pc.x, pc.z, vc.x, vc.z))
 
-    def take_side_topics(wall_now):
-        for d in io.take(io.diag_sub):
-            received["diagnostics"] += 1
-            dv = diag_values(d)
-            dv["_wall"] = wall_now
-            dv["_sim"] = data.time
-            diags.append(dv)
-        for name in ("leg_force", "com_odom"):
-            sub = io.extra_subs.get(name)
-            if sub is None:
-                continue
-            conv = wrench_floats if name == "leg_force" else odom_floats
-            for m in io.take(sub):
-                received[name] += 1
-                if not all(math.isfinite(v) for v in conv(m)):
-                    nonfinite[name] += 1
-        sub = io.extra_subs.get("rosout")
-        if sub is not None:
-            for m in io.take(sub):
-                lvl = int.from_bytes(m.level, "little") if isinstance(m.level, bytes) \
-                    else int(m.level)
-                if lvl >= 30:  # WARN and above
-                    received["rosout_warn"] += 1
-                    if len(rosout_warnings) < 20:
-                        rosout_warnings.append(m.msg)
+    lock = Lockstep(io, cfg.max_lag, cfg.node_timeout, cfg.realtime_factor, take_node_output,
+                    lambda: latest_t, lambda: data.time)
 
     strides = []
     cur = dict(t0=0.0, peak=0.0, pitch=0.0, td=None, lo=None)
@@ -465,11 +414,6 @@ def _run(cfg: AnchorConfig, io: RosIO, log) -> dict:
     n_steps = int(round(cfg.sim_seconds / dt))
     phase_prev = ctrl.phase
     R = cfg.realtime_factor
-    wait_wall = 0.0
-    waits = 0
-    behind_max = 0.0
-    wall0 = time.perf_counter()
-    wall_side = wall0
     log(f"anchor: released at x={x0:.3f} z={z0:.4f} vx={vx0:.4f} (template apex); "
         f"control={cfg.control}, realtime factor target {R if R > 0 else 'max'}")
 
@@ -483,17 +427,7 @@ def _run(cfg: AnchorConfig, io: RosIO, log) -> dict:
                 sent_cmds.append((t, v_c))
                 cmd_i += 1
             # ---- what the node published; wait (bounded) if it is more than max_lag behind
-            take_node_output()
-            if latest_t < t - cfg.max_lag - 1e-9:
-                w0 = time.perf_counter()
-                waits += 1
-                while latest_t < t - cfg.max_lag - 1e-9:
-                    time.sleep(0.00005)
-                    take_node_output()
-                    if time.perf_counter() - w0 > cfg.node_timeout:
-                        raise NodeSilent(f"no gait_state for sim time {t - cfg.max_lag:.4f} s "
-                                         f"within {cfg.node_timeout} s (last {latest_t:.4f} s)")
-                wait_wall += time.perf_counter() - w0
+            lock.wait(t)
             state, com = sensors.read(data)
             params = stride_params_of(latest)
             ref = None
@@ -589,46 +523,27 @@ def _run(cfg: AnchorConfig, io: RosIO, log) -> dict:
                 io.publish_odom(stamp, frame, x, z, vx, vz)
                 io.publish_clock(ns)
 
-            # ---- pacing (every millisecond of sim time: /clock goes out evenly, not in bursts
-            # the node would have to catch up on) and the side topics (every 50 ms of wall time)
+            # ---- pacing and the side topics (anchor_lockstep)
             if (k + 1) % odom_every == 0:
-                now = time.perf_counter()
-                if R > 0.0:
-                    ahead = t_new / R - (now - wall0)
-                    if ahead > 0.0002:
-                        time.sleep(ahead)
-                    else:
-                        behind_max = max(behind_max, -ahead * R)
-                if now - wall_side > 0.05:
-                    take_side_topics(now - wall0)
-                    wall_side = now
+                lock.pace(t_new)
     except NodeSilent as e:
         error = str(e)
         log(f"anchor: {error}")
     except KeyboardInterrupt:
         error = "interrupted"
-    wall = time.perf_counter() - wall0
+    wall = lock.finish(error)
     sim = data.time
-    # The node's last diagnostics (1 Hz on its wall clock) and events of the last ticks.
-    end = time.monotonic() + (1.5 if error is None else 0.2)
-    n_diag = received["diagnostics"]
-    while time.monotonic() < end and received["diagnostics"] == n_diag:
-        take_node_output()
-        take_side_topics(time.perf_counter() - wall0)
-        time.sleep(0.02)
-    take_node_output()
 
     return dict(
         fell=fell, fall_time=fall_time, fall_reason=fall_reason, error=error,
         sim_seconds=sim, wall_seconds=wall, realtime_factor=sim / wall if wall > 0 else None,
-        realtime_factor_target=R, behind_max_s=behind_max,
-        lockstep=dict(max_lag_s=cfg.max_lag, waits=waits, wall_waiting_s=wait_wall),
+        **lock.result(cfg.max_lag),
         initial=initial, commands=sent_cmds, pushes=pushes_done,
         steps=[list(s) for s in cfg.steps],
         bad_odom=dict(windows=cfg.bad_odom, sent=bad.sent, good_sent=good_odom),
-        received=received, non_finite=nonfinite, rosout_warnings=rosout_warnings,
+        received={**received, **lock.received}, non_finite={**nonfinite, **lock.nonfinite},
         force_ref_mismatch_s=ctrl.ref_mismatch_ticks * dt,
-        diagnostics=diags, strides=strides, events=events,
+        strides=strides, events=events,
         robot_trace=np.frombuffer(rtrace, dtype=float).reshape(-1, len(ROBOT_COLS)),
         template_trace=np.frombuffer(ttrace, dtype=float).reshape(-1, len(TEMPLATE_COLS)),
         event_cols=EVENT_COLS)

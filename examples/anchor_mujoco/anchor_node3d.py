@@ -49,8 +49,8 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
-from anchor_node import (T0_NS, NodeSilent, RosIO, gait_event_floats, leg_force_of,  # noqa: E402
-                         odom_floats, stride_params_of, wrench_floats, diag_values)
+from anchor_lockstep import Lockstep, NodeSilent  # noqa: E402
+from anchor_node import T0_NS, RosIO, gait_event_floats, leg_force_of, stride_params_of  # noqa: E402
 from controller import ForceReference, Gains, RobotModel, vbla_angle  # noqa: E402
 from controller3d import AnchorController3D, Gains3D  # noqa: E402
 from offline_trial3d import Sensors3D, contact_friction_ratio, tilt_angles  # noqa: E402
@@ -223,11 +223,8 @@ def _run3d(cfg: AnchorConfig3D, io: RosIO, log) -> dict:
     ttrace = array.array("d")
     qposes: list[list[float]] = []
     events: list[tuple] = []
-    diags: list[dict] = []
-    nonfinite = {"gait_state": 0, "gait_events": 0, "leg_force": 0, "com_odom": 0}
-    received = {"gait_state": 0, "gait_events": 0, "leg_force": 0, "com_odom": 0,
-                "diagnostics": 0, "rosout_warn": 0}
-    rosout_warnings: list[str] = []
+    nonfinite = {"gait_state": 0, "gait_events": 0}
+    received = {"gait_state": 0, "gait_events": 0}
     latest, latest_t = first, 0.0
     prev_ref, ref_rate = None, (0.0, 0.0)
 
@@ -263,29 +260,8 @@ def _run3d(cfg: AnchorConfig3D, io: RosIO, log) -> dict:
                            * 1e-9, int(e.kind), int(e.stride_index), p.x, p.y, p.z, v.x, v.y,
                            v.z))
 
-    def take_side_topics(wall_now):
-        for d in io.take(io.diag_sub):
-            received["diagnostics"] += 1
-            dv = diag_values(d)
-            dv["_wall"], dv["_sim"] = wall_now, data.time
-            diags.append(dv)
-        for name, conv in (("leg_force", wrench_floats), ("com_odom", odom_floats)):
-            sub = io.extra_subs.get(name)
-            if sub is None:
-                continue
-            for m in io.take(sub):
-                received[name] += 1
-                if not all(math.isfinite(v) for v in conv(m)):
-                    nonfinite[name] += 1
-        sub = io.extra_subs.get("rosout")
-        if sub is not None:
-            for m in io.take(sub):
-                lvl = int.from_bytes(m.level, "little") if isinstance(m.level, bytes) \
-                    else int(m.level)
-                if lvl >= 30:
-                    received["rosout_warn"] += 1
-                    if len(rosout_warnings) < 20:
-                        rosout_warnings.append(m.msg)
+    lock = Lockstep(io, cfg.max_lag, cfg.node_timeout, cfg.realtime_factor, take_node_output,
+                    lambda: latest_t, lambda: data.time)
 
     strides = []
     blank = dict(peak=0.0, pitch=0.0, roll=0.0, td=None, lo=None, fric=0.0, delta=None,
@@ -300,10 +276,6 @@ def _run3d(cfg: AnchorConfig3D, io: RosIO, log) -> dict:
     n_steps = int(round(cfg.sim_seconds / dt))
     qpos_every = int(round(cfg.qpos_every / dt)) if cfg.qpos_every > 0 else 0
     phase_prev = ctrl.phase
-    R = cfg.realtime_factor
-    wait_wall, waits, behind_max = 0.0, 0, 0.0
-    wall0 = time.perf_counter()
-    wall_side = wall0
     log(f"anchor3d: released at ({p0[0]:.3f}, {p0[1]:.3f}, {p0[2]:.4f}) speed {speed0:.4f} "
         f"heading {heading0:.4f} (template apex); control={cfg.control}")
 
@@ -311,17 +283,7 @@ def _run3d(cfg: AnchorConfig3D, io: RosIO, log) -> dict:
         for k in range(n_steps):
             t = data.time
             sched.step(t, dt, io)
-            take_node_output()
-            if latest_t < t - cfg.max_lag - 1e-9:
-                w0 = time.perf_counter()
-                waits += 1
-                while latest_t < t - cfg.max_lag - 1e-9:
-                    time.sleep(0.00005)
-                    take_node_output()
-                    if time.perf_counter() - w0 > cfg.node_timeout:
-                        raise NodeSilent(f"no gait_state for sim time {t - cfg.max_lag:.4f} s "
-                                         f"within {cfg.node_timeout} s (last {latest_t:.4f} s)")
-                wait_wall += time.perf_counter() - w0
+            lock.wait(t)
             state, com = sensors.read(data)
             v = state.com_vel
             params = stride_params_of(latest)
@@ -420,40 +382,22 @@ def _run3d(cfg: AnchorConfig3D, io: RosIO, log) -> dict:
                 io.publish_odom(ns, cfg.world_frame, float(com2[0]), float(com2[2]) - ctrl.floor,
                                 vv[0], vv[2], y=float(com2[1]), vy=vv[1])
                 io.publish_clock(ns)
-                now = time.perf_counter()
-                if R > 0.0:
-                    ahead = t_new / R - (now - wall0)
-                    if ahead > 0.0002:
-                        time.sleep(ahead)
-                    else:
-                        behind_max = max(behind_max, -ahead * R)
-                if now - wall_side > 0.05:
-                    take_side_topics(now - wall0)
-                    wall_side = now
+                lock.pace(t_new)
     except NodeSilent as e:
         error = str(e)
         log(f"anchor3d: {error}")
     except KeyboardInterrupt:
         error = "interrupted"
-    wall = time.perf_counter() - wall0
-    end = time.monotonic() + (1.5 if error is None else 0.2)
-    n_diag = received["diagnostics"]
-    while time.monotonic() < end and received["diagnostics"] == n_diag:
-        take_node_output()
-        take_side_topics(time.perf_counter() - wall0)
-        time.sleep(0.02)
-    take_node_output()
+    wall = lock.finish(error)
     return dict(
         fell=fell, fall_time=fall_time, fall_reason=fall_reason, error=error,
         sim_seconds=data.time, wall_seconds=wall,
-        realtime_factor=data.time / wall if wall > 0 else None, realtime_factor_target=R,
-        behind_max_s=behind_max,
-        lockstep=dict(max_lag_s=cfg.max_lag, waits=waits, wall_waiting_s=wait_wall),
+        realtime_factor=data.time / wall if wall > 0 else None, **lock.result(cfg.max_lag),
         initial=initial, commands=sched.cmds, commands_sent=sched.sent, pushes=pushes_done,
         bad_twists=dict(windows=[list(b) for b in sched.bad], sent=sched.bad_sent),
-        received=received, non_finite=nonfinite, rosout_warnings=rosout_warnings,
+        received={**received, **lock.received}, non_finite={**nonfinite, **lock.nonfinite},
         force_ref_mismatch_s=ctrl.sag.ref_mismatch_ticks * dt,
-        diagnostics=diags, strides=strides, events=events,
+        strides=strides, events=events,
         robot_trace=np.frombuffer(rtrace, dtype=float).reshape(-1, len(ROBOT3_COLS)),
         template_trace=np.frombuffer(ttrace, dtype=float).reshape(-1, len(TEMPLATE3_COLS)),
         qpos=qposes, yaw_accel=YAW_ACCEL)
