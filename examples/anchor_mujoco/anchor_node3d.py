@@ -53,7 +53,8 @@ from anchor_lockstep import Lockstep, NodeSilent  # noqa: E402
 from anchor_node import T0_NS, RosIO, gait_event_floats, leg_force_of, stride_params_of  # noqa: E402
 from controller import ForceReference, Gains, RobotModel, vbla_angle  # noqa: E402
 from controller3d import AnchorController3D, Gains3D  # noqa: E402
-from offline_trial3d import Sensors3D, contact_friction_ratio, tilt_angles  # noqa: E402
+from offline_trial3d import (Sensors3D, contact_friction_ratio, fall_reason3d,  # noqa: E402
+                             tilt_angles)
 
 # The node's yaw-rate ramp (analysis::spatial::heading: the reference's yaw acceleration): the
 # commanded heading of the report advances at the command ramped this way, as the node's does.
@@ -363,17 +364,9 @@ def _run3d(cfg: AnchorConfig3D, io: RosIO, log) -> dict:
             t_new = data.time
             ns = T0_NS + int(round(t_new * 1e9))
 
-            ez = state.torso_axes[2]
-            if com[2] < 0.55:
-                fell, fall_reason = True, "CoM below 0.55 m"
-            elif ez[2] < math.cos(math.radians(60)):
-                fell, fall_reason = True, "torso tilt beyond 60 deg"
-            elif ctrl.phase == "stance" and t_new - ctrl.sag.t_touchdown > 1.0:
-                fell, fall_reason = True, "stance longer than 1 s"
-            elif not np.all(np.isfinite(data.qpos)):
-                fell, fall_reason = True, "non-finite state"
-            if fell:
-                fall_time = t_new
+            fall_reason = fall_reason3d(state, com, ctrl, t_new, data)
+            if fall_reason is not None:
+                fell, fall_time = True, t_new
                 break
 
             if (k + 1) % odom_every == 0:

@@ -117,6 +117,20 @@ class Sensors3D:
         return st, v3("com")
 
 
+def fall_reason3d(state, com, ctrl, t: float, data) -> str | None:
+    """Why the 3-D robot counts as fallen at time t (None: it has not): its CoM below 0.55 m,
+    the torso tilted beyond 60°, a stance longer than 1 s, or a non-finite state."""
+    if com[2] < 0.55:
+        return "CoM below 0.55 m"
+    if state.torso_axes[2][2] < math.cos(math.radians(60)):
+        return "torso tilt beyond 60 deg"
+    if ctrl.phase == "stance" and t - ctrl.sag.t_touchdown > 1.0:
+        return "stance longer than 1 s"
+    if not np.all(np.isfinite(data.qpos)):
+        return "non-finite state"
+    return None
+
+
 def tilt_angles(axes, heading: float) -> tuple[float, float]:
     """Torso (roll, pitch) in the travel frame [rad]: pitch + nose-down about the lateral axis,
     roll + right side down about the direction of travel."""
@@ -320,18 +334,9 @@ def run_trial3d(cfg: Trial3DConfig) -> dict:
                           *state.hip_pos, *state.leg_dir, state.leg_s,
                           1.0 if ctrl.phase == "stance" else 0.0, force, tau_r, tau_p))
         mujoco.mj_step(model, data)
-        # ---- fall detection
-        ez = state.torso_axes[2]
-        if com[2] < 0.55:
-            fell, fall_reason = True, "CoM below 0.55 m"
-        elif ez[2] < math.cos(math.radians(60)):
-            fell, fall_reason = True, "torso tilt beyond 60 deg"
-        elif ctrl.phase == "stance" and t - ctrl.sag.t_touchdown > 1.0:
-            fell, fall_reason = True, "stance longer than 1 s"
-        elif not np.all(np.isfinite(data.qpos)):
-            fell, fall_reason = True, "non-finite state"
-        if fell:
-            fall_time = t
+        fall_reason = fall_reason3d(state, com, ctrl, t, data)
+        if fall_reason is not None:
+            fell, fall_time = True, t
             break
     wall = time.perf_counter() - wall0
     res = dict(fell=fell, fall_time=fall_time, fall_reason=fall_reason, sim_seconds=data.time,

@@ -207,25 +207,9 @@ def start_amplitude(a, params: dict) -> float:
 
 
 def parse_twists(items) -> list[tuple[float, float, float, float]]:
-    """``T:VX[:VY[:WZ]]`` → (T, VX, VY, WZ)."""
-    out = []
-    for it in items or []:
-        f = [float(x) for x in it.split(":")]
-        if not 2 <= len(f) <= 4:
-            raise SystemExit(f"--cmd-vel wants T:VX[:VY[:WZ]], got {it!r}")
-        out.append((f[0], f[1], f[2] if len(f) > 2 else 0.0, f[3] if len(f) > 3 else 0.0))
-    return out
-
-
-def parse_pushes3(items) -> list[tuple[float, float, float]]:
-    """``T:IX[:IY]`` → (T, IX, IY)."""
-    out = []
-    for it in items or []:
-        f = [float(x) for x in it.split(":")]
-        if len(f) not in (2, 3):
-            raise SystemExit(f"--push wants T:IX[:IY], got {it!r}")
-        out.append((f[0], f[1], f[2] if len(f) > 2 else 0.0))
-    return out
+    """``T:VX[:VY[:WZ]]`` → (T, VX, VY, WZ), as the offline trial reads them."""
+    from offline_trial3d import parse_cmd
+    return parse_cmd(items)
 
 
 def parse_bad_twists(items) -> list[tuple[float, str, float]]:
@@ -243,10 +227,11 @@ def parse_bad_twists(items) -> list[tuple[float, str, float]]:
 
 def config3d_from_args(a):
     import anchor_node3d
+    from offline_trial3d import parse_push as parse_push3
 
     return anchor_node3d.AnchorConfig3D(
         sim_seconds=a.sim_seconds, control=a.control, cmd_vel=parse_twists(a.cmd_vel),
-        pushes=parse_pushes3(a.push), bad_twists=parse_bad_twists(a.bad_twist),
+        pushes=parse_push3(a.push), bad_twists=parse_bad_twists(a.bad_twist),
         realtime_factor=a.realtime_factor, max_lag=a.max_lag, world_frame=a.world_frame,
         domain_id=a.domain_id, qpos_every=0.05 if a.animation else 0.0)
 
@@ -459,12 +444,7 @@ def inner(a) -> int:
     if three_d:
         return finish3d(a, feedback, node_cmd, raw, node_info, cpu, t_start, rc)
     report, rtrace, ttrace = build_report(a, feedback, node_cmd, raw, node_info)
-    report["wall_seconds_total"] = time.monotonic() - t_start
-    # CPU time over the run (all threads): what the two processes cost per simulated second.
-    sim = max(raw["sim_seconds"], 1e-9)
-    report["cpu"] = dict(cpu, anchor_s_per_sim_s=cpu.get("anchor_s", 0.0) / sim,
-                         node_s_per_sim_s=(cpu["node_s"] / sim) if cpu.get("node_s") is not None
-                         else None)
+    add_run_costs(report, raw, cpu, t_start)
     with open(a.report, "w") as f:
         json.dump(_finite(report), f, indent=1, allow_nan=False, default=_json_default)
     if a.trace:
@@ -480,6 +460,16 @@ def inner(a) -> int:
     return rc
 
 
+def add_run_costs(report: dict, raw: dict, cpu: dict, t_start: float):
+    """The run's wall time and the CPU time of both processes (all threads) per simulated
+    second: what the anchoring costs."""
+    report["wall_seconds_total"] = time.monotonic() - t_start
+    sim = max(raw["sim_seconds"], 1e-9)
+    report["cpu"] = dict(cpu, anchor_s_per_sim_s=cpu.get("anchor_s", 0.0) / sim,
+                         node_s_per_sim_s=(cpu["node_s"] / sim) if cpu.get("node_s") is not None
+                         else None)
+
+
 def finish3d(a, feedback, node_cmd, raw, node_info, cpu, t_start, rc) -> int:
     """The 3-D run's report, figure, trace and animation."""
     import numpy as np
@@ -489,11 +479,7 @@ def finish3d(a, feedback, node_cmd, raw, node_info, cpu, t_start, rc) -> int:
     report = rep3.build_report3d(raw, dict(robot=a.robot, control=a.control, feedback=feedback,
                                            node_command=node_cmd, max_lag_s=a.max_lag),
                                  node_info)
-    report["wall_seconds_total"] = time.monotonic() - t_start
-    sim = max(raw["sim_seconds"], 1e-9)
-    report["cpu"] = dict(cpu, anchor_s_per_sim_s=cpu.get("anchor_s", 0.0) / sim,
-                         node_s_per_sim_s=(cpu["node_s"] / sim) if cpu.get("node_s") is not None
-                         else None)
+    add_run_costs(report, raw, cpu, t_start)
     with open(a.report, "w") as f:
         json.dump(_finite(report), f, indent=1, allow_nan=False, default=_json_default)
     if a.trace:
