@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Prints a CYCLONEDDS_URI value for one enclave of a keystore (SROS2 file names), loopback only,
+# with Cyclone's builtin security plugins. Optional: TRACE_FILE (finest trace).
+#   cyclone_config.sh ENCLAVE_DIR [TRACE_FILE]
+e=$1; trace=${2:-}
+tr=""
+[ -n "$trace" ] && tr="<Tracing><Category>finest</Category><OutputFile>$trace</OutputFile></Tracing>"
+cat <<XML
+<CycloneDDS><Domain id="any">
+<General><Interfaces><NetworkInterface name="lo" multicast="true"/></Interfaces></General>
+$tr
+<Security>
+<Authentication>
+<IdentityCertificate>file:$e/cert.pem</IdentityCertificate>
+<IdentityCA>file:$e/identity_ca.cert.pem</IdentityCA>
+<PrivateKey>file:$e/key.pem</PrivateKey>
+</Authentication>
+<AccessControl>
+<Governance>file:$e/governance.p7s</Governance>
+<PermissionsCA>file:$e/permissions_ca.cert.pem</PermissionsCA>
+<Permissions>file:$e/permissions.p7s</Permissions>
+</AccessControl>
+</Security>
+</Domain></CycloneDDS>
+XML
