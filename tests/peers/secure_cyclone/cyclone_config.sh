@@ -4,7 +4,7 @@
 #   cyclone_config.sh ENCLAVE_DIR [TRACE_FILE]
 e=$1; trace=${2:-}
 tr=""
-[ -n "$trace" ] && tr="<Tracing><Category>finest</Category><OutputFile>$trace</OutputFile></Tracing>"
+[ -n "$trace" ] && tr="<Tracing><Verbosity>finest</Verbosity><OutputFile>$trace</OutputFile></Tracing>"
 cat <<XML
 <CycloneDDS><Domain id="any">
 <General><Interfaces><NetworkInterface name="lo" multicast="true"/></Interfaces></General>

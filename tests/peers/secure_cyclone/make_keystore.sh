@@ -5,6 +5,7 @@
 # (discovery and liveliness ENCRYPT, RTPS SIGN, every topic ENCRYPT with access control).
 #
 #   make_keystore.sh DIR CA_NAME ENCLAVE:ALLOW_PUBLISH:ALLOW_SUBSCRIBE ...
+# (Domain ids 0..230: Cyclone rejects a governance range beyond 230, the largest valid id.)
 # ALLOW_* are comma-separated DDS topic names (rt/cmd_vel, ...) or '*'; an empty list grants
 # nothing. Each enclave ends in DIR/enclaves/ENCLAVE with SROS2's six file names.
 set -eu
@@ -22,7 +23,7 @@ cat > "$dir/governance.xml" <<'GOV'
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
   <domain_access_rules>
     <domain_rule>
-      <domains><id_range><min>0</min><max>232</max></id_range></domains>
+      <domains><id_range><min>0</min><max>230</max></id_range></domains>
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
@@ -46,7 +47,7 @@ GOV
 [ -n "${QG_GOVERNANCE_XML:-}" ] && cp "$QG_GOVERNANCE_XML" "$dir/governance.xml"
 sign "$dir/governance.xml" "$dir/governance.p7s"
 topics() { # comma list -> <topic> elements
-  local IFS=,; for t in $1; do printf '<topic>%s</topic>' "$t"; done; }
+  local IFS=,; set -f; for t in $1; do printf "<topic>%s</topic>" "$t"; done; set +f; }
 for spec in "$@"; do
   IFS=: read -r name pubs subs <<<"$spec"
   e=$dir/enclaves/$name; mkdir -p "$e"
@@ -69,7 +70,7 @@ for spec in "$@"; do
       <subject_name>CN=$name</subject_name>
       <validity><not_before>$nb</not_before><not_after>$na</not_after></validity>
       <allow_rule>
-        <domains><id_range><min>0</min><max>232</max></id_range></domains>
+        <domains><id_range><min>0</min><max>230</max></id_range></domains>
         $pubxml
         $subxml
       </allow_rule>
