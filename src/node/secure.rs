@@ -107,10 +107,8 @@ pub fn own_topics(startup: &Startup) -> Vec<(bool, String)> {
     for row in topics::table() {
         out.push((row.direction == Direction::Publish, resolve(row.name)));
     }
-    for t in ["ros_discovery_info"] {
-        out.push((true, t.into()));
-        out.push((false, t.into()));
-    }
+    out.push((true, "ros_discovery_info".into()));
+    out.push((false, "ros_discovery_info".into()));
     out.push((true, "rt/rosout".into()));
     out.push((true, "rt/parameter_events".into()));
     let mut services: Vec<&str> = vec![
@@ -147,7 +145,7 @@ pub fn resolve(startup: &Startup, dds: &DdsEnv, env: &SecurityEnv) -> Result<Sec
     let fail = |why: String| -> Result<Security, NodeError> {
         if env.enforce {
             Err(NodeError::Security(format!(
-                "ROS_SECURITY_STRATEGY=Enforce: refusing to start unsecured: {why}"
+                "ROS_SECURITY_STRATEGY=Enforce, not starting: {why}"
             )))
         } else {
             Ok(Security::Unsecured(format!(
