@@ -20,7 +20,15 @@
 #include "dds/dds.h"
 #include "ros_types.h"
 
-#define SOFT(e, what) ((e) < 0 ? (printf ("NOGRANT %s: %s\n", what, dds_strretcode (-(e))), 0) : (e))
+/* An entity the peer's permissions may not grant: report the refusal, go on without it. */
+static dds_entity_t soft (dds_entity_t e, const char *what)
+{
+  if (e >= 0)
+    return e;
+  printf ("NOGRANT %s: %s\n", what, dds_strretcode (-e));
+  return 0;
+}
+#define SOFT(e, what) soft ((e), (what))
 #define CHECK(e, what) do { if ((e) < 0) { fprintf (stderr, "%s: %s\n", what, dds_strretcode (-(e))); exit (3); } } while (0)
 
 static dds_qos_t *ros_qos (void)
