@@ -36,7 +36,7 @@ const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 /// Fresh secure Cyclone participants per authorized identity.
 const RUNS: usize = 3;
 /// How long one Cyclone peer runs (handshake, discovery, data both ways).
-const PEER_SECONDS: u32 = 20;
+const PEER_SECONDS: u32 = 12;
 
 fn skip_or_fail(msg: &str) {
     assert!(
@@ -101,7 +101,11 @@ fn build_peer(dir: &Path) -> PathBuf {
         .current_dir(dir)
         .output()
         .expect("idlc");
-    assert!(out.status.success(), "idlc: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "idlc: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let exe = dir.join("secure_peer");
     let out = Command::new("cc")
         .args(["-O1", "-Wall", "-I"])
@@ -113,17 +117,22 @@ fn build_peer(dir: &Path) -> PathBuf {
         .arg("-lddsc")
         .output()
         .expect("cc");
-    assert!(out.status.success(), "cc: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "cc: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     exe
 }
 
 /// Cyclone's configuration for one enclave (SROS2 file names), loopback only, with a trace of
-/// the discovery category (it holds the handshake state machine).
+/// the `trace` category (it holds the handshake state machine; large, so only its handshake
+/// lines are kept).
 fn cyclone_uri(enclave: &Path, trace: &Path) -> String {
     let out = Command::new(Path::new(ROOT).join("tests/peers/secure_cyclone/cyclone_config.sh"))
         .arg(enclave)
         .arg(trace)
-        .env("TRACE_CATEGORY", "discovery")
+        .env("TRACE_CATEGORY", "trace")
         .output()
         .expect("cyclone_config.sh");
     assert!(out.status.success());
@@ -172,14 +181,24 @@ fn run_peer(run: &mut Run, exe: &Path, enclave: &Path, speed: f64, tag: &str) ->
         .expect("secure_peer");
     run.peers.push(child);
     let mut child = run.peers.pop().unwrap();
-    let code = wait_exit(&mut child, Duration::from_secs(u64::from(PEER_SECONDS) + 40));
+    let code = wait_exit(
+        &mut child,
+        Duration::from_secs(u64::from(PEER_SECONDS) + 40),
+    );
     let text = read(&out);
     assert_eq!(code, Some(0), "Cyclone peer {tag} exit: {text}");
     let line = text
         .lines()
         .find(|l| l.starts_with("RESULT "))
         .unwrap_or_else(|| panic!("no RESULT from {tag}: {text}"));
-    let t = read(&trace);
+    // Keep the handshake lines of Cyclone's trace (tens of MB at 1 kHz), for the record.
+    let t: String = read(&trace)
+        .lines()
+        .filter(|l| l.contains("handshake") || l.contains("FSM: validate_remote"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let _ = fs::remove_file(&trace);
+    fs::write(run.dir.join(format!("{tag}.handshake")), &t).unwrap();
     PeerResult {
         leg_force: field(line, "received1") as u64,
         gait_events: field(line, "received2") as u64,
@@ -287,12 +306,30 @@ fn secure_cyclone_in_namespace() {
     for name in ["quartic_gait_commander", "quartic_gait_driver"] {
         for i in 0..RUNS {
             let speed = speeds.next().unwrap();
-            let r = run_peer(&mut run, &exe, &enclave(&ks, name), speed, &format!("{name}_{i}"));
+            let r = run_peer(
+                &mut run,
+                &exe,
+                &enclave(&ks, name),
+                speed,
+                &format!("{name}_{i}"),
+            );
             eprintln!("authorized {name} run {i}: {r:?}");
-            assert!(r.leg_force > 0, "{name} run {i}: no leg_force decoded: {r:?}");
-            assert!(r.gait_events > 0, "{name} run {i}: no gait_events decoded: {r:?}");
-            assert!(r.gait_state > 0, "{name} run {i}: no gait_state decoded: {r:?}");
-            assert!(r.cmd_vel_sent > 0, "{name} run {i}: cmd_vel never matched: {r:?}");
+            assert!(
+                r.leg_force > 0,
+                "{name} run {i}: no leg_force decoded: {r:?}"
+            );
+            assert!(
+                r.gait_events > 0,
+                "{name} run {i}: no gait_events decoded: {r:?}"
+            );
+            assert!(
+                r.gait_state > 0,
+                "{name} run {i}: no gait_state decoded: {r:?}"
+            );
+            assert!(
+                r.cmd_vel_sent > 0,
+                "{name} run {i}: cmd_vel never matched: {r:?}"
+            );
             assert!(
                 (r.last_speed - speed).abs() < 1e-6,
                 "{name} run {i}: its cmd_vel did not change the commanded speed: {r:?}"
@@ -316,7 +353,11 @@ fn secure_cyclone_in_namespace() {
         "other_ca",
     );
     eprintln!("other CA: {r:?}");
-    assert_eq!(r.leg_force + r.gait_state + r.gait_events, 0, "other CA decoded data: {r:?}");
+    assert_eq!(
+        r.leg_force + r.gait_state + r.gait_events,
+        0,
+        "other CA decoded data: {r:?}"
+    );
     assert_eq!(r.cmd_vel_sent, 0, "other CA's cmd_vel matched: {r:?}");
 
     // No cmd_vel grant: Cyclone's access control refuses the writer; it may read.
@@ -328,7 +369,11 @@ fn secure_cyclone_in_namespace() {
         "observer",
     );
     eprintln!("observer: {r:?}");
-    assert!(!r.cmd_vel_writer, "observer got a cmd_vel writer: {r:?}");
+    assert!(
+        !r.cmd_vel_writer,
+        "observer got a cmd_vel writer: {r:?} ({:?})",
+        r.nogrant
+    );
     assert!(
         (r.last_speed - last_authorized).abs() < 1e-6,
         "the commanded speed moved without an authorized cmd_vel: {r:?}"
