@@ -5,9 +5,10 @@
 //! - an authorized peer (`/quartic_gait_commander`) receives `leg_force` and `gait_state`, and
 //!   its `cmd_vel` changes the commanded speed;
 //! - a peer with a certificate of another CA, a peer without a `cmd_vel` publish grant
-//!   (`/quartic_gait_observer`) and an unsecured peer get no `leg_force` (the first and last) and
-//!   their `cmd_vel` has no effect: the commanded speed stays the authorized one, and the node's
-//!   tick stream stays contiguous;
+//!   (`/quartic_gait_observer`: RustDDS refuses it the writer; and again with a governance of
+//!   its own that lifts its write check, so that it does publish) and an unsecured peer get no
+//!   `leg_force` (the first and last) and their `cmd_vel` has no effect: the commanded speed
+//!   stays the authorized one, and the node's tick stream stays contiguous;
 //! - on the wire (tcpdump on the namespace's loopback) the secure run carries no plaintext
 //!   `gait_state`: the bytes of a distinctive `gravity` value are in no packet, while they are in
 //!   an unsecured run's packets;
@@ -145,10 +146,21 @@ fn drain<M: 'static + serde::de::DeserializeOwned>(s: &Subscription<M>) -> (Opti
     (last, n)
 }
 
+/// A running tcpdump; killed when dropped (a failing assertion must not leave it running).
+struct Capture(Child);
+
+impl Drop for Capture {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
 /// tcpdump on the namespace's loopback into `file` (UDP only), started before the node.
-fn capture(file: &Path, log: &Path) -> Child {
+/// `-Z root`: it writes the file in our scratch directory without dropping privileges.
+fn capture(file: &Path, log: &Path) -> Capture {
     let mut c = Command::new("tcpdump")
-        .args(["-i", "lo", "-U", "-n", "-w"])
+        .args(["-i", "lo", "-U", "-n", "-Z", "root", "-w"])
         .arg(file)
         .arg("udp")
         .stdout(Stdio::null())
@@ -162,14 +174,15 @@ fn capture(file: &Path, log: &Path) -> Child {
         let _ = c.kill();
         panic!("tcpdump did not start: {}", read(log));
     }
-    c
+    Capture(c)
 }
 
-fn stop_capture(mut c: Child) {
+/// SIGTERM (tcpdump flushes its file), a bounded wait, then the drop kills it if need be.
+fn stop_capture(mut c: Capture) {
     let _ = Command::new("kill")
-        .args(["-TERM", &c.id().to_string()])
+        .args(["-TERM", &c.0.id().to_string()])
         .status();
-    if wait_exit(&mut c, Duration::from_secs(20)).is_none() {
+    if wait_exit(&mut c.0, Duration::from_secs(20)).is_none() {
         eprintln!("tcpdump killed");
     }
 }
@@ -263,6 +276,34 @@ fn rogue(name: &str, enclave: Option<&Path>) -> (Result<(), String>, usize) {
         std::thread::sleep(Duration::from_millis(100));
     }
     (pubr.map(|_| ()), got)
+}
+
+/// A copy of the observer's enclave whose governance has a first topic rule for `rt/cmd_vel`
+/// without write access control (DDS Security §9.4.1.2.5), signed by the keystore's CA.
+fn lax_observer(ks: &Path, dir: &Path) -> PathBuf {
+    use quartic_gait::security::{keystore, pki};
+    let src = ks.join("enclaves/quartic_gait_observer");
+    std::fs::create_dir_all(dir).unwrap();
+    for f in quartic_gait::security::check::ENCLAVE_FILES {
+        std::fs::copy(src.join(f), dir.join(f)).unwrap();
+    }
+    let rule = "<topic_rule>\n          <topic_expression>rt/cmd_vel</topic_expression>\n          \
+        <enable_discovery_protection>true</enable_discovery_protection>\n          \
+        <enable_liveliness_protection>true</enable_liveliness_protection>\n          \
+        <enable_read_access_control>true</enable_read_access_control>\n          \
+        <enable_write_access_control>false</enable_write_access_control>\n          \
+        <metadata_protection_kind>ENCRYPT</metadata_protection_kind>\n          \
+        <data_protection_kind>ENCRYPT</data_protection_kind>\n        </topic_rule>\n        <topic_rule>";
+    let gov = keystore::governance_xml(DOMAIN).replacen("<topic_rule>", rule, 1);
+    let pem = |f: &str| std::fs::read(ks.join(f)).unwrap();
+    let ca = openssl::x509::X509::from_pem(&pem("public/ca.cert.pem")).unwrap();
+    let key = openssl::pkey::PKey::private_key_from_pem(&pem("private/ca.key.pem")).unwrap();
+    std::fs::write(
+        dir.join("governance.p7s"),
+        pki::smime_sign(&ca, &key, gov.as_bytes()).unwrap(),
+    )
+    .unwrap();
+    dir.to_path_buf()
 }
 
 #[test]
@@ -375,6 +416,18 @@ fn secure_graph_in_namespace() {
         Some(&enclave(&ks, "quartic_gait_observer")),
     );
     eprintln!("no cmd_vel grant: cmd_vel writer {w:?}, leg_force samples {got} (it may read)");
+    assert!(
+        w.is_err(),
+        "RustDDS should refuse the observer a cmd_vel writer"
+    );
+    // The same observer with a governance of its own that turns write access control off for
+    // rt/cmd_vel (validly signed by the permissions CA): its RustDDS then creates the writer,
+    // and only the node's check of the remote permissions stands between it and the gait.
+    let lax = lax_observer(&ks, &dir.join("lax_observer"));
+    let (w, got) = rogue("quartic_gait_observer", Some(&lax));
+    eprintln!(
+        "no cmd_vel grant, own write check off: cmd_vel writer {w:?}, leg_force samples {got}"
+    );
     let (w, got) = rogue("unsecured_peer", None);
     eprintln!("unsecured: cmd_vel writer {w:?}, leg_force samples {got}");
     assert_eq!(got, 0, "an unsecured peer got leg_force");
@@ -439,9 +492,29 @@ fn secure_graph_in_namespace() {
         "FIGURE unsecured: node CPU {:.1} % of one core over 10 s, the peer read {n} leg_force + gait_state samples",
         cpu * 100.0
     );
+    // A reliable reader of leg_force that leaves without being read to the end, as the observer
+    // does in the secure run: do the node's publish errors (counted, not asserted) follow it?
+    {
+        let mut q = Peer::new("leaving_peer", None).unwrap();
+        let l = q
+            .sub(&topics::LEG_FORCE, "geometry_msgs", "WrenchStamped")
+            .unwrap();
+        let mut got = 0;
+        wait_for(Duration::from_secs(5), || {
+            got += drain::<WrenchStamped>(&l).1;
+            false
+        });
+        eprintln!("leaving peer read {got} leg_force samples, then left");
+    }
+    let _ = cpu_window(&run, || {
+        drain::<WrenchStamped>(&lf).1 + drain::<GaitState>(&gs).1
+    });
     drop((lf, gs, p));
     let s = stop_node(&mut run, &log);
     eprintln!("unsecured run summary: {s}");
+    for l in read(&log).lines().filter(|l| l.starts_with("[WARN]")) {
+        eprintln!("unsecured run, node: {l}");
+    }
     stop_capture(cap);
     let text = read(&log);
     assert!(
