@@ -22,17 +22,13 @@
 #[path = "common/secure.rs"]
 mod secure;
 
-use std::net::Ipv4Addr;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use quartic_gait::node::qos;
 use quartic_gait::ros::msg::geometry_msgs::{Twist, Vector3, WrenchStamped};
 use quartic_gait::ros::msg::quartic_gait::GaitState;
 use quartic_gait::telemetry::topics;
-use ros2_client::dds::rustdds::{DomainParticipantBuilder, DomainParticipantSecurityConfigFiles};
-use ros2_client::{Context, MessageTypeName, Name, NodeName, NodeOptions, Publisher, Subscription};
 use secure::*;
 
 const DOMAIN: u16 = 61;
@@ -60,71 +56,6 @@ fn secure_graph() {
     assert!(status.success(), "secure graph test failed: {status}");
 }
 
-/// A RustDDS participant on loopback, secured by `enclave` if given, with one ROS node.
-struct Peer {
-    node: ros2_client::Node,
-    _ctx: Context,
-}
-
-impl Peer {
-    fn new(name: &str, enclave: Option<&Path>) -> Result<Self, String> {
-        let mut b = DomainParticipantBuilder::new(DOMAIN).with_only_networks([Ipv4Addr::LOCALHOST]);
-        if let Some(dir) = enclave {
-            b = b.builtin_security(
-                DomainParticipantSecurityConfigFiles::with_ros_default_names(dir, String::new()),
-            );
-        }
-        let dp = b.build().map_err(|e| format!("participant: {e:?}"))?;
-        let ctx = Context::from_domain_participant(dp).map_err(|e| format!("context: {e:?}"))?;
-        let node = ctx
-            .new_node(
-                NodeName::new("/", name).unwrap(),
-                NodeOptions::new().enable_rosout(false),
-            )
-            .map_err(|e| format!("node: {e:?}"))?;
-        Ok(Self { node, _ctx: ctx })
-    }
-
-    fn topic<M>(
-        &self,
-        spec: &topics::TopicSpec<M>,
-        pkg: &str,
-        ty: &str,
-    ) -> Result<ros2_client::dds::rustdds::Topic, String> {
-        self.node
-            .create_topic(
-                &Name::new("/", spec.name).unwrap(),
-                MessageTypeName::new(pkg, ty),
-                &qos::profile(spec.qos),
-            )
-            .map_err(|e| format!("topic {}: {e:?}", spec.name))
-    }
-
-    fn sub<M: ros2_client::Message + 'static>(
-        &mut self,
-        spec: &topics::TopicSpec<M>,
-        pkg: &str,
-        ty: &str,
-    ) -> Result<Subscription<M>, String> {
-        let t = self.topic(spec, pkg, ty)?;
-        self.node
-            .create_subscription(&t, Some(qos::profile(spec.qos)))
-            .map_err(|e| format!("reader {}: {e:?}", spec.name))
-    }
-
-    fn publisher<M: ros2_client::Message>(
-        &mut self,
-        spec: &topics::TopicSpec<M>,
-        pkg: &str,
-        ty: &str,
-    ) -> Result<Publisher<M>, String> {
-        let t = self.topic(spec, pkg, ty)?;
-        self.node
-            .create_publisher(&t, Some(qos::profile(spec.qos)))
-            .map_err(|e| format!("writer {}: {e:?}", spec.name))
-    }
-}
-
 fn twist(speed: f64) -> Twist {
     Twist {
         linear: Vector3 {
@@ -134,16 +65,6 @@ fn twist(speed: f64) -> Twist {
         },
         angular: Vector3::default(),
     }
-}
-
-/// Takes everything waiting; the last sample, if any, and how many.
-fn drain<M: 'static + serde::de::DeserializeOwned>(s: &Subscription<M>) -> (Option<M>, usize) {
-    let (mut last, mut n) = (None, 0);
-    while let Ok(Some((m, _))) = s.take() {
-        last = Some(m);
-        n += 1;
-    }
-    (last, n)
 }
 
 /// A running tcpdump; killed when dropped (a failing assertion must not leave it running).
@@ -185,30 +106,6 @@ fn stop_capture(mut c: Capture) {
     if wait_exit(&mut c.0, Duration::from_secs(20)).is_none() {
         eprintln!("tcpdump killed");
     }
-}
-
-/// CPU seconds (user + system) of process `pid` so far, from `/proc/<pid>/stat`.
-fn cpu_seconds(pid: u32) -> f64 {
-    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap_or_default();
-    let after = stat.rsplit_once(')').map_or("", |(_, r)| r);
-    let f: Vec<f64> = after
-        .split_whitespace()
-        .map(|x| x.parse().unwrap_or(0.0))
-        .collect();
-    // utime and stime, in clock ticks of 1/100 s (USER_HZ on Linux).
-    (f.get(11).copied().unwrap_or(0.0) + f.get(12).copied().unwrap_or(0.0)) / 100.0
-}
-
-/// The node's CPU use over a 10 s window while `drain` keeps reading (a figure, not asserted).
-fn cpu_window(run: &Run, mut drain: impl FnMut() -> usize) -> (f64, usize) {
-    let pid = run.children.last().map_or(0, |c| c.id());
-    let (c0, t0) = (cpu_seconds(pid), Instant::now());
-    let mut n = 0;
-    while t0.elapsed() < Duration::from_secs(10) {
-        n += drain();
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    ((cpu_seconds(pid) - c0) / t0.elapsed().as_secs_f64(), n)
 }
 
 fn contains(hay: &[u8], needle: &[u8]) -> bool {
@@ -258,7 +155,7 @@ fn stop_node(run: &mut Run, log: &Path) -> serde_json::Value {
 /// The unauthorized peer `name`: publishes `cmd_vel` = ROGUE_SPEED for a few seconds and counts
 /// the `leg_force` samples it gets. (`cmd_vel` writer created?, samples).
 fn rogue(name: &str, enclave: Option<&Path>) -> (Result<(), String>, usize) {
-    let mut p = match Peer::new(name, enclave) {
+    let mut p = match Peer::new(DOMAIN, name, enclave) {
         Ok(p) => p,
         Err(e) => return (Err(e), 0),
     };
@@ -349,6 +246,7 @@ fn secure_graph_in_namespace() {
         read(&log)
     );
     let mut cmd = Peer::new(
+        DOMAIN,
         "quartic_gait_commander",
         Some(&enclave(&ks, "quartic_gait_commander")),
     )
@@ -398,13 +296,6 @@ fn secure_graph_in_namespace() {
         before.commanded_speed, AUTHORIZED_SPEED
     );
 
-    let (cpu, n) = cpu_window(&run, || {
-        drain::<WrenchStamped>(&lf).1 + drain::<GaitState>(&gs).1
-    });
-    eprintln!(
-        "FIGURE secure: node CPU {:.1} % of one core over 10 s, the peer read {n} leg_force + gait_state samples",
-        cpu * 100.0
-    );
     let (w, got) = rogue(
         "quartic_gait_commander",
         Some(&enclave(&other, "quartic_gait_commander")),
@@ -470,7 +361,7 @@ fn secure_graph_in_namespace() {
     let pcap_plain = dir.join("plain.pcap");
     let cap = capture(&pcap_plain, &dir.join("tcpdump_plain.log"));
     let log = start_node(&mut run, "plain", &[]);
-    let mut p = Peer::new("unsecured_peer", None).unwrap();
+    let mut p = Peer::new(DOMAIN, "unsecured_peer", None).unwrap();
     let lf = p
         .sub(&topics::LEG_FORCE, "geometry_msgs", "WrenchStamped")
         .unwrap();
@@ -485,17 +376,10 @@ fn secure_graph_in_namespace() {
         }),
         "unsecured: no gait_state"
     );
-    let (cpu, n) = cpu_window(&run, || {
-        drain::<WrenchStamped>(&lf).1 + drain::<GaitState>(&gs).1
-    });
-    eprintln!(
-        "FIGURE unsecured: node CPU {:.1} % of one core over 10 s, the peer read {n} leg_force + gait_state samples",
-        cpu * 100.0
-    );
     // A reliable reader of leg_force that leaves without being read to the end, as the observer
     // does in the secure run: do the node's publish errors (counted, not asserted) follow it?
     {
-        let mut q = Peer::new("leaving_peer", None).unwrap();
+        let mut q = Peer::new(DOMAIN, "leaving_peer", None).unwrap();
         let l = q
             .sub(&topics::LEG_FORCE, "geometry_msgs", "WrenchStamped")
             .unwrap();
@@ -506,8 +390,11 @@ fn secure_graph_in_namespace() {
         });
         eprintln!("leaving peer read {got} leg_force samples, then left");
     }
-    let _ = cpu_window(&run, || {
-        drain::<WrenchStamped>(&lf).1 + drain::<GaitState>(&gs).1
+    // 10 s more of the node publishing to the remaining reader, for its publish-error count.
+    wait_for(Duration::from_secs(10), || {
+        drain::<WrenchStamped>(&lf);
+        drain::<GaitState>(&gs);
+        false
     });
     drop((lf, gs, p));
     let s = stop_node(&mut run, &log);
@@ -539,7 +426,7 @@ fn secure_graph_in_namespace() {
             ("ROS_SECURITY_ENCLAVE_OVERRIDE", "/nobody"),
         ],
     );
-    let mut p = Peer::new("unsecured_peer", None).unwrap();
+    let mut p = Peer::new(DOMAIN, "unsecured_peer", None).unwrap();
     let gs = p
         .sub(&topics::GAIT_STATE, "quartic_gait", "GaitState")
         .unwrap();

@@ -1,13 +1,19 @@
 //! Helpers of the SROS2 tests (`tests/node_secure*.rs`): scratch directories, keystores made by
 //! the `quartic_gait security` subcommands, running the node with `ROS_SECURITY_*`, bounded
-//! waits. Included with `#[path]` by those tests only (not from `common/mod.rs`: the benches
-//! include that and have no `CARGO_BIN_EXE_*`).
+//! waits, RustDDS peers. Included with `#[path]` by those tests and by `benches/secure_cost.rs`
+//! (not from `common/mod.rs`: it needs the `security` feature and `CARGO_BIN_EXE_*`).
 #![allow(dead_code)]
 
 use std::fs;
+use std::net::Ipv4Addr;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
+
+use quartic_gait::node::qos;
+use quartic_gait::telemetry::topics;
+use ros2_client::dds::rustdds::{DomainParticipantBuilder, DomainParticipantSecurityConfigFiles};
+use ros2_client::{Context, MessageTypeName, Name, NodeName, NodeOptions, Publisher, Subscription};
 
 fn manifest_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -111,4 +117,92 @@ pub fn interrupt(child: &mut Child) -> Option<i32> {
 /// The text of a log file (empty if unreadable).
 pub fn read(log: &Path) -> String {
     fs::read_to_string(log).unwrap_or_default()
+}
+
+/// A RustDDS participant on loopback on `domain`, secured by `enclave` if given, with one ROS
+/// node.
+pub struct Peer {
+    node: ros2_client::Node,
+    _ctx: Context,
+}
+
+impl Peer {
+    pub fn new(domain: u16, name: &str, enclave: Option<&Path>) -> Result<Self, String> {
+        let mut b = DomainParticipantBuilder::new(domain).with_only_networks([Ipv4Addr::LOCALHOST]);
+        if let Some(dir) = enclave {
+            b = b.builtin_security(
+                DomainParticipantSecurityConfigFiles::with_ros_default_names(dir, String::new()),
+            );
+        }
+        let dp = b.build().map_err(|e| format!("participant: {e:?}"))?;
+        let ctx = Context::from_domain_participant(dp).map_err(|e| format!("context: {e:?}"))?;
+        let node = ctx
+            .new_node(
+                NodeName::new("/", name).unwrap(),
+                NodeOptions::new().enable_rosout(false),
+            )
+            .map_err(|e| format!("node: {e:?}"))?;
+        Ok(Self { node, _ctx: ctx })
+    }
+
+    pub fn topic<M>(
+        &self,
+        spec: &topics::TopicSpec<M>,
+        pkg: &str,
+        ty: &str,
+    ) -> Result<ros2_client::dds::rustdds::Topic, String> {
+        self.node
+            .create_topic(
+                &Name::new("/", spec.name).unwrap(),
+                MessageTypeName::new(pkg, ty),
+                &qos::profile(spec.qos),
+            )
+            .map_err(|e| format!("topic {}: {e:?}", spec.name))
+    }
+
+    pub fn sub<M: ros2_client::Message + 'static>(
+        &mut self,
+        spec: &topics::TopicSpec<M>,
+        pkg: &str,
+        ty: &str,
+    ) -> Result<Subscription<M>, String> {
+        let t = self.topic(spec, pkg, ty)?;
+        self.node
+            .create_subscription(&t, Some(qos::profile(spec.qos)))
+            .map_err(|e| format!("reader {}: {e:?}", spec.name))
+    }
+
+    pub fn publisher<M: ros2_client::Message>(
+        &mut self,
+        spec: &topics::TopicSpec<M>,
+        pkg: &str,
+        ty: &str,
+    ) -> Result<Publisher<M>, String> {
+        let t = self.topic(spec, pkg, ty)?;
+        self.node
+            .create_publisher(&t, Some(qos::profile(spec.qos)))
+            .map_err(|e| format!("writer {}: {e:?}", spec.name))
+    }
+}
+
+/// Takes everything waiting; the last sample, if any, and how many.
+pub fn drain<M: 'static + serde::de::DeserializeOwned>(s: &Subscription<M>) -> (Option<M>, usize) {
+    let (mut last, mut n) = (None, 0);
+    while let Ok(Some((m, _))) = s.take() {
+        last = Some(m);
+        n += 1;
+    }
+    (last, n)
+}
+
+/// CPU seconds (user + system) of process `pid` so far, from `/proc/<pid>/stat`.
+pub fn cpu_seconds(pid: u32) -> f64 {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap_or_default();
+    let after = stat.rsplit_once(')').map_or("", |(_, r)| r);
+    let f: Vec<f64> = after
+        .split_whitespace()
+        .map(|x| x.parse().unwrap_or(0.0))
+        .collect();
+    // utime and stime, in clock ticks of 1/100 s (USER_HZ on Linux).
+    (f.get(11).copied().unwrap_or(0.0) + f.get(12).copied().unwrap_or(0.0)) / 100.0
 }
