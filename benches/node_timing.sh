@@ -1,60 +1,189 @@
 #!/usr/bin/env bash
-# 30 s timing run: quartic_gait_node at 1 kHz with a Cyclone DDS peer and, in the same run, a
-# bare reference timer loop (benches/ref_timer.c: clock_nanosleep on absolute 1 ms deadlines,
-# no model, no DDS). Runs inside a private network namespace when possible.
+# Timing run: quartic_gait_node at 1 kHz with a Cyclone DDS peer and, in the same run, a bare
+# reference timer loop (benches/ref_timer.c: clock_nanosleep on absolute 1 ms deadlines, no
+# model, no DDS) at the node's scheduling policy, then the bare ros2-client publisher
+# (benches/bare_publisher.rs: the node's topics, messages and QoS, no model, no loop thread)
+# with the same peer. Runs inside a private network namespace when possible.
 #
-#   benches/node_timing.sh [SECONDS]      (needs QG_PYTHON or .venv with cyclonedds)
+#   benches/node_timing.sh [--load N] [SECONDS]   (needs QG_PYTHON or .venv with cyclonedds)
 #
-# Reports: the node's wake-up lateness p50/p99/max beside the reference loop's (goal: p99 within
-# 1.5x reference + 20 us), compute-and-hand-off p50/p99 per tick (goal p99 <= 20 us), the peer's
-# stamp-to-receive latency p50/p99, node CPU (goal <= 10 % of one core), mean rate over the run.
+#   --load N        N busy loops beside the run (default 0), each ended by `timeout` after the
+#                   run's length and by this script's trap on every exit path.
+#   QG_NODE_ARGS    extra node arguments, e.g.
+#                   "--ros-args -p realtime_priority:=80 -p lock_memory:=true"; the reference loop
+#                   then runs at SCHED_FIFO 80 with mlockall too, so both face the same load
+#                   under the same policy.
+#   QG_NO_BARE=1    skip the bare publisher phase.
+#
+# Reports: the node's wake-up lateness p50/p99/max beside the reference loop's, over the run and
+# after start-up (the first second of ticks excluded; goal: p99 within 1.5x reference + 20 us),
+# compute-and-hand-off p50/p99 per tick (goal p99 <= 20 us), the peer's stamp-to-receive
+# latency p50/p99, node CPU beside the bare publisher's and the ratio (goal <= 1.2), CPU per
+# thread of both, mean rate over the run.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
+load=0
+args=("$@")
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --load) load="$2"; shift 2 ;;
+    --load=*) load="${1#--load=}"; shift ;;
+    *) break ;;
+  esac
+done
 secs="${1:-30}"
+case "$load" in ''|*[!0-9]*) echo "--load needs a count, got '$load'" >&2; exit 2 ;; esac
 py="${QG_PYTHON:-$root/.venv/bin/python}"
+export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$root/target}"
 if [ "${QG_IN_NETNS:-}" != 1 ]; then
   (cd "$root" && cargo build --release --bin quartic_gait_node)
   out="$(mktemp -d)"
+  bare=""
+  if [ "${QG_NO_BARE:-}" != 1 ]; then
+    # The bench binary's path has a hash in it: cargo names it in its JSON messages.
+    bare="$(cd "$root" && cargo build --release --bench bare_publisher --message-format=json 2>/dev/null |
+      grep -o '"executable":"[^"]*bare_publisher[^"]*"' | tail -n 1 | sed 's/^"executable":"//; s/"$//')"
+    [ -x "$bare" ] || { echo "bare_publisher not built" >&2; exit 1; }
+  fi
   cc -O2 -o "$out/ref_timer" "$root/benches/ref_timer.c"
-  QG_IN_NETNS=1 QG_BENCH_DIR="$out" exec "$root/tests/netns_run.sh" "$0" "$secs"
+  QG_IN_NETNS=1 QG_BENCH_DIR="$out" QG_BARE_BIN="$bare" exec "$root/tests/netns_run.sh" "$0" "${args[@]}"
 fi
 out="$QG_BENCH_DIR"
 export ROS_DOMAIN_ID="${QG_DOMAIN_ID:-78}" ROS_LOCALHOST_ONLY=1 QG_DOMAIN_ID="${QG_DOMAIN_ID:-78}"
 node="${QG_NODE_BIN:-$root/target/release/quartic_gait_node}"
+node_args="${QG_NODE_ARGS:-}"
+
+# The node's policy, read from its arguments, for the reference loop.
+prio=$(sed -n 's/.*realtime_priority:=\([0-9]*\).*/\1/p' <<<"$node_args")
+prio="${prio:-0}"
+lock=0
+if grep -q 'lock_memory:=true' <<<"$node_args"; then lock=1; fi
+
+# Every child is listed here and stopped by the trap, whichever way the script ends.
+pids=()
+stop_all() {
+  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
+  sleep 0.5
+  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
+}
+trap stop_all EXIT
+trap 'exit 130' INT TERM
+
+# Busy loops, each bounded by `timeout` to the run's whole length (node and bare phases plus
+# discovery), so none can outlive the run even if this script is killed with SIGKILL.
+for _ in $(seq 1 "$load"); do
+  timeout $((2 * secs + 60)) sh -c 'while :; do :; done' &
+  pids+=($!)
+done
+
+# Sums utime+stime (clock ticks) per thread of PID: "tid name ticks" lines.
+thread_ticks() {
+  for f in /proc/"$1"/task/*/stat; do
+    # The name is in parentheses and may hold spaces: split after the last ')'.
+    awk '{ s = $0; i = index(s, ") "); name = substr(s, index(s, "(") + 1, i - index(s, "(") - 1);
+           split(substr(s, i + 2), a, " "); gsub(/ /, "_", name); print FILENAME, name, a[12] + a[13] }' "$f" 2>/dev/null || true
+  done
+}
+proc_ticks() { awk '{ s = $0; i = index(s, ") "); split(substr(s, i + 2), a, " "); print a[12] + a[13] }' "/proc/$1/stat"; }
+
+# One phase: a program, the peer, 3 s of discovery, then CPU over (SECONDS - 5) s. With a
+# reference loop ($3 = 1), it runs over that window; else the window is a sleep.
+phase() {
+  local tag="$1" with_ref="$2"; shift 2
+  "$@" > "$out/$tag.log" 2>&1 &
+  local pid=$!
+  pids+=("$pid")
+  PYTHONPATH="$root/tests/peers:$root/tests/peers/ros" timeout $((secs + 60)) "$py" \
+    "$root/tests/peers/node_bench_peer.py" "$secs" > "$out/$tag.peer.json" &
+  local peer=$!
+  pids+=("$peer")
+  sleep 3
+  thread_ticks "$pid" > "$out/$tag.threads0"
+  local c0 t0 c1 t1
+  c0=$(proc_ticks "$pid")
+  t0=$(date +%s.%N)
+  if [ "$with_ref" = 1 ]; then
+    "$out/ref_timer" "$((secs - 5))" 1000000 "$prio" "$lock" > "$out/ref.json"
+  else
+    sleep "$((secs - 5))"
+  fi
+  c1=$(proc_ticks "$pid")
+  t1=$(date +%s.%N)
+  thread_ticks "$pid" > "$out/$tag.threads1"
+  wait "$peer" || true
+  kill -INT "$pid" 2>/dev/null || true
+  wait "$pid" || true
+  local hz
+  hz=$(getconf CLK_TCK)
+  echo "($c1 - $c0) / $hz / ($t1 - $t0) * 100" | bc -l > "$out/$tag.cpu"
+  echo "$t1 - $t0" | bc -l > "$out/$tag.window"
+}
+
 # shellcheck disable=SC2086
-"$node" ${QG_NODE_ARGS:-} > "$out/node.log" 2>&1 &
-node_pid=$!
-trap 'kill -INT $node_pid 2>/dev/null || true' EXIT
-PYTHONPATH="$root/tests/peers:$root/tests/peers/ros" timeout $((secs + 60)) "$py" "$root/tests/peers/node_bench_peer.py" "$secs" > "$out/peer.json" &
-peer_pid=$!
-# Let discovery settle, then measure node CPU and the reference loop over the same window.
-sleep 3
-read -r u0 s0 < <(awk '{print $14, $15}' "/proc/$node_pid/stat")
-t0=$(date +%s.%N)
-"$out/ref_timer" "$((secs - 5))" > "$out/ref.json"
-read -r u1 s1 < <(awk '{print $14, $15}' "/proc/$node_pid/stat")
-t1=$(date +%s.%N)
-wait "$peer_pid" || true
-kill -INT "$node_pid"
-wait "$node_pid" || true
-trap - EXIT
-hz=$(getconf CLK_TCK)
-cpu=$(echo "($u1 + $s1 - $u0 - $s0) / $hz / ($t1 - $t0) * 100" | bc -l)
+phase node 1 "$node" $node_args
+if [ -n "${QG_BARE_BIN:-}" ]; then
+  # Ends by itself after SECONDS + 2 (the peer's first sample comes after discovery).
+  phase bare 0 "$QG_BARE_BIN" "$((secs + 2))"
+fi
+
 summary=$(grep '^QG_SUMMARY ' "$out/node.log" | sed 's/^QG_SUMMARY //')
-"$py" - "$summary" "$(cat "$out/ref.json")" "$(cat "$out/peer.json")" "$cpu" <<'PY'
-import json, sys
-node, ref, peer, cpu = json.loads(sys.argv[1]), json.loads(sys.argv[2]), json.loads(sys.argv[3]), float(sys.argv[4])
+"$py" - "$summary" "$out" "$load" "$prio" "$lock" "$(getconf CLK_TCK)" <<'PY'
+import json, os, sys
+node, out = json.loads(sys.argv[1]), sys.argv[2]
+load, prio, lock, hz = int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]), int(sys.argv[6])
+ref = json.load(open(os.path.join(out, "ref.json")))
+def rd(name, default=None):
+    p = os.path.join(out, name)
+    return open(p).read().strip() if os.path.exists(p) and os.path.getsize(p) else default
+peer = json.loads(rd("node.peer.json", "{}"))
+cpu = float(rd("node.cpu"))
+policy = f"SCHED_FIFO {prio}" if prio else "SCHED_OTHER"
+print(f"conditions            {load} busy loop(s); node and reference at {policy}{', mlockall' if lock else ''}")
 goal = 1.5 * ref["wake_p99_us"] + 20
 print(f"node ticks            {node['ticks']} over {node['elapsed_s']:.2f} s, mean rate {node['mean_rate_hz']:.3f} Hz"
       f" ({(node['mean_rate_hz'] / 1000 - 1) * 100:+.4f} %), contiguous={node['contiguous']}, overruns {node['overruns']},"
       f" drops {node['sample_drops']}")
 print(f"wake-up lateness      node p50 {node['wake_p50_us']:.1f} / p99 {node['wake_p99_us']:.1f} / max {node['wake_max_us']:.1f} us")
+if "steady_wake_p99_us" in node:
+    sgoal = 1.5 * ref.get("steady_wake_p99_us", ref["wake_p99_us"]) + 20
+    smax = 1.5 * ref.get("steady_wake_max_us", ref["wake_max_us"]) + 200
+    print(f"  after start-up      node p99 {node['steady_wake_p99_us']:.1f} / max {node['steady_wake_max_us']:.1f} us,"
+          f" overruns {node.get('steady_overruns', '?')}  (goals p99 <= {sgoal:.1f}: "
+          f"{'met' if node['steady_wake_p99_us'] <= sgoal else 'NOT met'}, max <= {smax:.1f}: "
+          f"{'met' if node['steady_wake_max_us'] <= smax else 'NOT met'})")
+    print(f"  start-up (1st s)    node max {node.get('startup_wake_max_us', 0):.1f} us,"
+          f" overruns {node['overruns'] - node.get('steady_overruns', 0)}")
 print(f"                      ref  p50 {ref['wake_p50_us']:.1f} / p99 {ref['wake_p99_us']:.1f} / max {ref['wake_max_us']:.1f} us"
-      f"  (goal node p99 <= {goal:.1f} us: {'met' if node['wake_p99_us'] <= goal else 'NOT met'})")
+      f"  (after its 1st s: p99 {ref.get('steady_wake_p99_us', float('nan')):.1f} / max {ref.get('steady_wake_max_us', float('nan')):.1f} us;"
+      f" goal node p99 <= {goal:.1f} us: {'met' if node['wake_p99_us'] <= goal else 'NOT met'})")
 print(f"compute + hand-off    p50 {node['compute_p50_us']:.1f} / p99 {node['compute_p99_us']:.1f} us"
       f"  (goal p99 <= 20 us: {'met' if node['compute_p99_us'] <= 20 else 'NOT met'})")
 if "latency_p50_us" in peer:
     print(f"stamp-to-receive      p50 {peer['latency_p50_us']:.1f} / p99 {peer['latency_p99_us']:.1f} us ({peer['received']} samples at the peer,"
           f" {peer['received_per_s']:.0f} /s)")
-print(f"node CPU              {cpu:.1f} % of one core (goal <= 10 %)")
+print(f"node CPU              {cpu:.1f} % of one core")
+def threads(tag):
+    a, b = rd(f"{tag}.threads0"), rd(f"{tag}.threads1")
+    window = float(rd(f"{tag}.window", "0") or 0)
+    if not a or not b or window <= 0:
+        return
+    before = {l.split()[0]: int(l.split()[2]) for l in a.splitlines()}
+    rows = {}
+    for l in b.splitlines():
+        f, name, ticks = l.split()
+        rows[name] = rows.get(name, 0) + int(ticks) - before.get(f, 0)
+    parts = [f"{n} {t / hz / window * 100:.1f}" for n, t in sorted(rows.items(), key=lambda x: -x[1]) if t > 0]
+    print(f"  {tag} per thread     " + ", ".join(parts) + " (% of one core)")
+threads("node")
+bare = rd("bare.cpu")
+if bare is not None:
+    b = float(bare)
+    bpeer = json.loads(rd("bare.peer.json", "{}"))
+    print(f"bare publisher CPU    {b:.1f} % of one core; node / bare = {cpu / b:.2f} (goal <= 1.2:"
+          f" {'met' if cpu <= 1.2 * b else 'NOT met'}); its peer received {bpeer.get('received_per_s', 0):.0f} /s")
+    threads("bare")
+    blog = rd("bare.log", "")
+    last = [l for l in blog.splitlines() if l.startswith("{")]
+    if last:
+        print(f"  bare publisher      {last[-1]}")
 PY

@@ -206,10 +206,15 @@ impl Engine {
         let wake = rustix::io::dup(&c.wake_tx).map_err(|e| format!("eventfd: {e}"))?;
         let spawned = match &self.shared.time {
             TimeSource::Steady(origin) => {
-                origin.store(system_time_ns() - loop_ns, Ordering::Release);
-                RtThread::spawn(
+                // The clock and the stamps' origin start on the loop thread after its
+                // real-time settings (mlockall can take tens of ms), not before.
+                let origin = origin.clone();
+                RtThread::spawn_with(
                     core,
-                    SteadyClock::resumed_at(loop_ns),
+                    move || {
+                        origin.store(system_time_ns() - loop_ns, Ordering::Release);
+                        SteadyClock::resumed_at(loop_ns)
+                    },
                     c.options,
                     Some(wake),
                 )

@@ -62,8 +62,21 @@ impl RtThread {
     /// Starts the loop. `wake` (an eventfd) is written after each batch of ticks so the
     /// publishing side can block on it. Returns the thread and the warnings of [`apply_rt_options`].
     pub fn spawn<C: Clock + 'static>(
+        core: RtCore,
+        clock: C,
+        opts: RtOptions,
+        wake: Option<OwnedFd>,
+    ) -> std::io::Result<(Self, Vec<String>)> {
+        Self::spawn_with(core, move || clock, opts, wake)
+    }
+
+    /// As [`Self::spawn`], with the clock made on the loop thread by `make_clock` once `opts`
+    /// are applied: `mlockall` faults in every mapped page of the process (tens of ms, more
+    /// under load, before the thread has its real-time priority), and a clock started before it
+    /// would make the first tick that late, then catch up the ticks it missed at once.
+    pub fn spawn_with<C: Clock + 'static>(
         mut core: RtCore,
-        mut clock: C,
+        make_clock: impl FnOnce() -> C + Send + 'static,
         opts: RtOptions,
         wake: Option<OwnedFd>,
     ) -> std::io::Result<(Self, Vec<String>)> {
@@ -73,7 +86,10 @@ impl RtThread {
         let handle = std::thread::Builder::new()
             .name("qg-rt".into())
             .spawn(move || {
-                let _ = warn_tx.send(apply_rt_options(opts));
+                let warnings = apply_rt_options(opts);
+                let mut clock = make_clock();
+                // Sent once the clock runs, so the caller's return means the origin is set.
+                let _ = warn_tx.send(warnings);
                 drop(warn_tx);
                 let one = 1u64.to_ne_bytes();
                 while !stop_rt.load(Ordering::Relaxed) {

@@ -32,9 +32,12 @@ pub struct DrainSettings {
 pub struct Summary {
     /// Ticks drained over the run.
     pub ticks: u64,
-    /// Steady-clock seconds from the first to the last tick drained.
+    /// Loop-clock seconds from the first drained tick's deadline to the wake-up that processed
+    /// the last one (the loop's own clock, not the publishing thread's: a drain held up at the
+    /// start would otherwise shorten the span and report more than the rate).
     pub elapsed_s: f64,
-    /// Mean tick rate (ticks − 1) / elapsed (Hz).
+    /// Mean tick rate (ticks − 1) / elapsed (Hz): below `rate_hz` only if the loop fell behind
+    /// its deadlines by the end of the run.
     pub mean_rate_hz: f64,
     /// Whether every tick index from the first to the last was seen (nothing skipped).
     pub contiguous: bool,
@@ -44,6 +47,14 @@ pub struct Summary {
     pub wake_p99_us: f64,
     /// Wake-up lateness max (µs).
     pub wake_max_us: f64,
+    /// Wake-up lateness p99 after start-up: ticks from one second after the first (µs).
+    pub steady_wake_p99_us: f64,
+    /// Wake-up lateness max after start-up (µs).
+    pub steady_wake_max_us: f64,
+    /// Wake-up lateness max in the first second of ticks, start-up included (µs).
+    pub startup_wake_max_us: f64,
+    /// Caught-up ticks after start-up (part of `overruns`).
+    pub steady_overruns: u64,
     /// Compute-and-hand-off time p50 (µs).
     pub compute_p50_us: f64,
     /// Compute-and-hand-off time p99 (µs).
@@ -88,8 +99,14 @@ pub struct Drain {
     hardware_id: String,
     window: Window,
     total: Option<Timing>,
-    first: Option<(u64, Instant)>,
-    last: Option<(u64, Instant)>,
+    /// The ticks from one second after the first (the run after start-up).
+    steady: Option<Timing>,
+    steady_overruns: u64,
+    startup_wake_max_ns: i64,
+    /// Index and loop-clock deadline (ns) of the first tick drained.
+    first: Option<(u64, i64)>,
+    /// Index and loop-clock wake-up time (ns) of the last tick drained.
+    last: Option<(u64, i64)>,
     contiguous: bool,
     last_sample: Option<TickRecord>,
 }
@@ -134,7 +151,10 @@ impl Drain {
             rate_hz,
             hardware_id,
             window,
+            steady: total.as_ref().and_then(|_| Timing::new()),
             total,
+            steady_overruns: 0,
+            startup_wake_max_ns: 0,
             first: None,
             last: None,
             contiguous: true,
@@ -216,17 +236,24 @@ impl Drain {
             Window::Live { timing, span, .. } => {
                 let t = r.sample.t;
                 *span = Some(span.map_or((t, t), |(t0, _)| (t0, t)));
-                let now = Instant::now();
                 if let Some((k, _)) = self.last {
                     self.contiguous &= r.k == k + 1 || RtStats::get(&self.stats.sample_drops) > 0;
                 }
-                if self.first.is_none() {
-                    self.first = Some((r.k, now));
-                }
-                self.last = Some((r.k, now));
+                // Times on the loop's clock: the deadline t_k and the wake-up that processed it.
+                let deadline = (t * 1e9).round() as i64;
+                let first = *self.first.get_or_insert((r.k, deadline));
+                self.last = Some((r.k, deadline.saturating_add(r.lateness_ns)));
                 timing.record(r);
                 if let Some(total) = &mut self.total {
                     total.record(r);
+                }
+                if deadline - first.1 >= 1_000_000_000 {
+                    if let Some(steady) = &mut self.steady {
+                        steady.record(r);
+                    }
+                    self.steady_overruns += u64::from(r.caught_up);
+                } else {
+                    self.startup_wake_max_ns = self.startup_wake_max_ns.max(r.lateness_ns);
                 }
             }
             Window::Offline { ticks, start, .. } => {
@@ -339,10 +366,11 @@ impl Drain {
     /// The run so far: span, rate, timing and counters.
     pub fn summary(&self) -> Summary {
         let (ticks, elapsed_s) = match (self.first, self.last) {
-            (Some((k0, t0)), Some((k1, t1))) => (k1 - k0 + 1, (t1 - t0).as_secs_f64()),
+            (Some((k0, t0)), Some((k1, t1))) => (k1 - k0 + 1, (t1 - t0) as f64 / 1e9),
             _ => (0, 0.0),
         };
         let q = |f: fn(&Timing) -> f64| self.total.as_ref().map_or(0.0, f);
+        let qs = |f: fn(&Timing) -> f64| self.steady.as_ref().map_or(0.0, f);
         Summary {
             ticks,
             elapsed_s,
@@ -355,6 +383,10 @@ impl Drain {
             wake_p50_us: q(|t| Timing::us(&t.wake, 0.5)),
             wake_p99_us: q(|t| Timing::us(&t.wake, 0.99)),
             wake_max_us: q(|t| Timing::max_us(&t.wake)),
+            steady_wake_p99_us: qs(|t| Timing::us(&t.wake, 0.99)),
+            steady_wake_max_us: qs(|t| Timing::max_us(&t.wake)),
+            startup_wake_max_us: self.startup_wake_max_ns as f64 / 1e3,
+            steady_overruns: self.steady_overruns,
             compute_p50_us: q(|t| Timing::us(&t.compute, 0.5)),
             compute_p99_us: q(|t| Timing::us(&t.compute, 0.99)),
             overruns: RtStats::get(&self.stats.overruns),
@@ -364,5 +396,83 @@ impl Drain {
             faults: RtStats::get(&self.stats.faults),
             publish_errors: self.counters.publish_errors.load(Ordering::Relaxed),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::running::RunningParams;
+    use crate::rt::{Capacities, ResetPoint, rt_pair};
+
+    /// Counts what it is given; publishes nothing.
+    #[derive(Default)]
+    struct Count(u64);
+
+    impl TelemetrySink for Count {
+        type Error = std::convert::Infallible;
+        fn tick(&mut self, _: TickMessages) -> Result<(), Self::Error> {
+            self.0 += 1;
+            Ok(())
+        }
+        fn event(
+            &mut self,
+            _: &EventRecord,
+            _: Option<(Stamp, crate::ros::msg::quartic_gait::GaitEvent)>,
+        ) -> Result<(), Self::Error> {
+            Ok(())
+        }
+        fn diagnostics(
+            &mut self,
+            _: Stamp,
+            _: crate::ros::msg::diagnostic_msgs::DiagnosticArray,
+        ) -> Result<(), Self::Error> {
+            Ok(())
+        }
+        fn withheld(&mut self, _: f64, _: Withheld) -> Result<(), Self::Error> {
+            Ok(())
+        }
+    }
+
+    /// A loop that starts 30 ms late (its first wake-up catches up ticks 0–30, as after a slow
+    /// `mlockall`) and then keeps every deadline, drained all at once (a publishing thread held
+    /// up): the mean rate is the loop's, 1000 Hz to the tick, not the drain's; the start-up's
+    /// lateness and caught-up ticks are reported apart from the rest.
+    #[test]
+    fn the_mean_rate_is_timed_by_the_loop_and_start_up_is_reported_apart() {
+        let start = ResetPoint::limit_cycle(RunningParams::marathon()).expect("limit cycle");
+        let (mut core, io) =
+            rt_pair(start, start.speed, 1000.0, Capacities::default()).expect("loop");
+        assert_eq!(core.run_due(core.deadline_ns(30)), 31);
+        for k in 31..=3000 {
+            assert_eq!(core.run_due(core.deadline_ns(k)), 1);
+        }
+        let mut drain = Drain::new(
+            io.samples,
+            io.events,
+            io.stats,
+            Arc::new(IoCounters::default()),
+            Timebase::Live(StampOrigin::Fixed(0)),
+            1000.0,
+            "test".into(),
+        );
+        let mut sink = Count::default();
+        let settings = DrainSettings {
+            frame: "odom".into(),
+            publish_tf: false,
+            regulating: false,
+            feedback: None,
+        };
+        let Ok(()) = drain.drain(&mut sink, &settings);
+        assert_eq!(sink.0, 3001);
+        let s = drain.summary();
+        assert_eq!(s.ticks, 3001);
+        assert!(s.contiguous);
+        assert_eq!(s.elapsed_s, 3.0);
+        assert_eq!(s.mean_rate_hz, 1000.0);
+        assert_eq!((s.overruns, s.steady_overruns), (30, 0));
+        assert_eq!(s.startup_wake_max_us, 30_000.0);
+        assert!((s.wake_max_us - 30_000.0).abs() < 30.0, "{}", s.wake_max_us);
+        assert_eq!((s.steady_wake_p99_us, s.steady_wake_max_us), (0.001, 0.001));
     }
 }
