@@ -14,6 +14,8 @@
 #                   then runs at SCHED_FIFO 80 with mlockall too, so both face the same load
 #                   under the same policy.
 #   QG_NO_BARE=1    skip the bare publisher phase.
+#   QG_PERF=PATH    also `perf record` the node over its window into PATH.node (perf adds its
+#                   own CPU: the figures of such a run are not the node's alone).
 #
 # Reports: the node's wake-up lateness p50/p99/max beside the reference loop's, over the run and
 # after start-up (the first second of ticks excluded; goal: p99 within 1.5x reference + 20 us),
@@ -102,6 +104,12 @@ phase() {
   local c0 t0 c1 t1
   c0=$(proc_ticks "$pid")
   t0=$(date +%s.%N)
+  if [ "$with_ref" = 1 ] && [ -n "${QG_PERF:-}" ]; then
+    # A sampled profile of the window (software clock: this VM has no PMU); bounded by -- sleep.
+    perf record -q -e cpu-clock -F 1999 -g -p "$pid" -o "$QG_PERF.$tag" -- sleep "$((secs - 5))" \
+      > "$out/$tag.perf.log" 2>&1 &
+    pids+=($!)
+  fi
   if [ "$with_ref" = 1 ]; then
     "$out/ref_timer" "$((secs - 5))" 1000000 "$prio" "$lock" > "$out/ref.json"
   else
