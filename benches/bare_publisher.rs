@@ -67,9 +67,12 @@ fn subscription<M: RosMessage + ros2_client::Message + 'static>(
         .map_err(|e| format!("{}: {e:?}", spec.name).into())
 }
 
+/// The replayed second: its ticks, and its events with the tick each is published at.
+type Replay = (Vec<TickRecord>, Vec<(usize, EventRecord)>);
+
 /// One second of the default gait at 1 kHz, and each event with the tick it is published at
 /// (the node publishes an event in the same drain as the tick after it).
-fn one_second() -> Result<(Vec<TickRecord>, Vec<(usize, EventRecord)>), BoxError> {
+fn one_second() -> Result<Replay, BoxError> {
     let start = ResetPoint::limit_cycle(RunningParams::marathon())?;
     let (mut core, mut io) = rt_pair(start, start.speed, RATE_HZ as f64, Capacities::default())?;
     for k in 0..RATE_HZ {
