@@ -119,22 +119,25 @@ fn num(v: &serde_json::Value, key: &str) -> f64 {
         .unwrap_or_else(|| panic!("{key} missing in {v}"))
 }
 
-#[test]
-fn monopod_runs_on_the_node_through_ros2() {
-    let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    let Some(env) = ros_env() else { return };
-    let dir = std::env::temp_dir().join(format!("qg_anchor_{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
+/// Runs `run_anchor.py` with the scenario `args` (impedance, `feedback: speed`, lock-step, our
+/// domain, the built node) for `sim_seconds`; asserts that it ran to the end without a fall and
+/// returns its report. The scratch directory `dir` is the caller's to remove.
+fn run_scenario(
+    env: &RosEnv,
+    dir: &std::path::Path,
+    sim_seconds: f64,
+    args: &[String],
+) -> serde_json::Value {
+    std::fs::create_dir_all(dir).expect("temp dir");
     let report = dir.join("report.json");
     let started = std::time::Instant::now();
     let status = Command::new("timeout")
         .args(["-k", "10", "1200"])
         .arg(&env.python)
         .arg(format!("{ROOT}/{EXAMPLE}/run_anchor.py"))
-        .args(["--sim-seconds", &SIM_SECONDS.to_string()])
+        .args(["--sim-seconds", &sim_seconds.to_string()])
         .args(["--control", "impedance", "--feedback", "speed"])
-        .args(["--cmd-vel", &format!("{STEP_T}:{STEP_V}")])
-        .args(["--push", &format!("{PUSH_T}:15")])
+        .args(args)
         .args(["--realtime-factor", "0", "--domain-id", DOMAIN])
         .arg("--report")
         .arg(&report)
@@ -146,7 +149,7 @@ fn monopod_runs_on_the_node_through_ros2() {
         .status()
         .expect("run run_anchor.py");
     eprintln!(
-        "run_anchor.py: {:.1} s wall for {SIM_SECONDS} s of sim time",
+        "run_anchor.py {args:?}: {:.1} s wall for {sim_seconds} s of sim time",
         started.elapsed().as_secs_f64()
     );
     let text = std::fs::read_to_string(&report)
@@ -164,10 +167,25 @@ fn monopod_runs_on_the_node_through_ros2() {
     );
     assert!(r["error"].is_null(), "{}", r["error"]);
     assert!(
-        num(&r, "sim_seconds") >= SIM_SECONDS - 0.01,
+        num(&r, "sim_seconds") >= sim_seconds - 0.01,
         "ran {} s",
         r["sim_seconds"]
     );
+    r
+}
+
+#[test]
+fn monopod_runs_on_the_node_through_ros2() {
+    let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let Some(env) = ros_env() else { return };
+    let dir = std::env::temp_dir().join(format!("qg_anchor_{}", std::process::id()));
+    let args = [
+        "--cmd-vel".to_string(),
+        format!("{STEP_T}:{STEP_V}"),
+        "--push".to_string(),
+        format!("{PUSH_T}:15"),
+    ];
+    let r = run_scenario(&env, &dir, SIM_SECONDS, &args);
 
     let strides = r["strides"].as_array().expect("strides");
     assert!(strides.len() >= 90, "only {} strides", strides.len());
@@ -261,62 +279,27 @@ fn monopod3d_turns_on_the_node_through_ros2() {
     let _one = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let Some(env) = ros_env() else { return };
     let dir = std::env::temp_dir().join(format!("qg_anchor3d_{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let report = dir.join("report.json");
     let circle = 2.0 * std::f64::consts::PI / YAW_RATE;
     let end_turn = TURN_T + circle;
-    let started = std::time::Instant::now();
-    let status = Command::new("timeout")
-        .args(["-k", "10", "1200"])
-        .arg(&env.python)
-        .arg(format!("{ROOT}/{EXAMPLE}/run_anchor.py"))
-        .args(["--robot", "monopod3d", "--start-speed", "5.0"])
-        .args(["--sim-seconds", &SIM3_SECONDS.to_string()])
-        .args(["--control", "impedance", "--feedback", "speed"])
-        .args([
-            "--cmd-vel",
-            "0:5.0",
-            &format!("{TURN_T}:5.0:0:{YAW_RATE}"),
-            &format!("{end_turn:.4}:5.0:0:0"),
-        ])
-        .args(["--push", &format!("{PUSH3_T}:0:15")])
-        .args([
-            "--bad-twist",
-            &format!("{NAN_T}:nan:0.05"),
-            &format!("{LIMIT_T}:limit:0.2"),
-        ])
-        .args(["--realtime-factor", "0", "--domain-id", DOMAIN])
-        .arg("--report")
-        .arg(&report)
-        .args(["--node-bin", env!("CARGO_BIN_EXE_quartic_gait_node")])
-        .arg("--ros-build")
-        .arg(&env.build)
-        .env_remove("RMW_IMPLEMENTATION")
-        .current_dir(ROOT)
-        .status()
-        .expect("run run_anchor.py");
-    eprintln!(
-        "run_anchor.py --robot monopod3d: {:.1} s wall for {SIM3_SECONDS} s of sim time",
-        started.elapsed().as_secs_f64()
-    );
-    let text = std::fs::read_to_string(&report)
-        .unwrap_or_else(|e| panic!("no report {} ({e}); exit {status}", report.display()));
-    let r: serde_json::Value = serde_json::from_str(&text).expect("report JSON");
-    assert!(
-        status.success(),
-        "run_anchor.py exited {status}: {}",
-        r["error"]
-    );
-    assert_eq!(
-        r["fell"], false,
-        "the robot fell: {} at {}",
-        r["fall_reason"], r["fall_time"]
-    );
-    assert!(
-        num(&r, "sim_seconds") >= SIM3_SECONDS - 0.01,
-        "ran {} s",
-        r["sim_seconds"]
-    );
+    let args: Vec<String> = [
+        "--robot",
+        "monopod3d",
+        "--start-speed",
+        "5.0",
+        "--cmd-vel",
+        "0:5.0",
+        &format!("{TURN_T}:5.0:0:{YAW_RATE}"),
+        &format!("{end_turn:.4}:5.0:0:0"),
+        "--push",
+        &format!("{PUSH3_T}:0:15"),
+        "--bad-twist",
+        &format!("{NAN_T}:nan:0.05"),
+        &format!("{LIMIT_T}:limit:0.2"),
+    ]
+    .iter()
+    .map(|a| a.to_string())
+    .collect();
+    let r = run_scenario(&env, &dir, SIM3_SECONDS, &args);
     let strides = r["strides"].as_array().expect("strides");
     assert!(strides.len() >= 100, "only {} strides", strides.len());
     for s in strides {

@@ -39,21 +39,7 @@ const ROGUE_SPEED: f64 = 4.9;
 
 #[test]
 fn secure_graph() {
-    let root = env!("CARGO_MANIFEST_DIR");
-    let status = Command::new("timeout")
-        .args(["-k", "10", "900"])
-        .arg(format!("{root}/tests/netns_run.sh"))
-        .arg(std::env::current_exe().unwrap())
-        .args([
-            "secure_graph_in_namespace",
-            "--exact",
-            "--ignored",
-            "--nocapture",
-            "--test-threads=1",
-        ])
-        .status()
-        .expect("run tests/netns_run.sh");
-    assert!(status.success(), "secure graph test failed: {status}");
+    run_in_namespace("secure_graph_in_namespace");
 }
 
 fn twist(speed: f64) -> Twist {

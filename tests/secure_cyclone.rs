@@ -77,20 +77,7 @@ fn secure_cyclone() {
         skip_or_fail(&format!("secure Cyclone DDS peer: {why}"));
         return;
     }
-    let status = Command::new("timeout")
-        .args(["-k", "10", "900"])
-        .arg(format!("{ROOT}/tests/netns_run.sh"))
-        .arg(std::env::current_exe().unwrap())
-        .args([
-            "secure_cyclone_in_namespace",
-            "--exact",
-            "--ignored",
-            "--nocapture",
-            "--test-threads=1",
-        ])
-        .status()
-        .expect("run tests/netns_run.sh");
-    assert!(status.success(), "secure Cyclone test failed: {status}");
+    run_in_namespace("secure_cyclone_in_namespace");
 }
 
 /// `idlc` + `cc`: the peer binary in `dir`.

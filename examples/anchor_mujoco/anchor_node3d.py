@@ -53,7 +53,7 @@ from anchor_lockstep import Lockstep, NodeSilent  # noqa: E402
 from anchor_node import T0_NS, RosIO, gait_event_floats, leg_force_of, stride_params_of  # noqa: E402
 from controller import ForceReference, Gains, RobotModel, vbla_angle  # noqa: E402
 from controller3d import AnchorController3D, Gains3D  # noqa: E402
-from offline_trial3d import (Sensors3D, contact_friction_ratio, fall_reason3d,  # noqa: E402
+from offline_trial3d import (contact_friction_ratio, fall_reason3d, load_monopod3d,  # noqa: E402
                              tilt_angles)
 
 # The node's yaw-rate ramp (analysis::spatial::heading: the reference's yaw acceleration): the
@@ -174,15 +174,8 @@ def _first_state(io: RosIO, timeout: float):
 
 
 def _run3d(cfg: AnchorConfig3D, io: RosIO, log) -> dict:
-    model = mujoco.MjModel.from_xml_path(os.path.join(HERE, "monopod3d.xml"))
-    data = mujoco.MjData(model)
+    model, data, sensors, torso, act, jadr = load_monopod3d()
     dt = model.opt.timestep
-    sensors = Sensors3D(model)
-    torso = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "torso")
-    act = {n: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, n)
-           for n in ("leg", "hip_roll", "hip_pitch")}
-    jadr = {n: model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)]
-            for n in ("hip_roll", "hip_pitch", "leg")}
     odom_every = max(1, int(round(cfg.odom_period / dt)))
 
     io.wait_for_node(cfg.startup_timeout)

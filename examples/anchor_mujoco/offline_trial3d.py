@@ -131,6 +131,18 @@ def fall_reason3d(state, com, ctrl, t: float, data) -> str | None:
     return None
 
 
+def load_monopod3d():
+    """monopod3d.xml loaded: (model, data, sensors, torso body id, actuator ids by name, qpos
+    addresses of the hip and leg joints)."""
+    model = mujoco.MjModel.from_xml_path(os.path.join(HERE, "monopod3d.xml"))
+    torso = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "torso")
+    act = {n: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, n)
+           for n in ("leg", "hip_roll", "hip_pitch")}
+    jadr = {n: model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)]
+            for n in ("hip_roll", "hip_pitch", "leg")}
+    return model, mujoco.MjData(model), Sensors3D(model), torso, act, jadr
+
+
 def tilt_angles(axes, heading: float) -> tuple[float, float]:
     """Torso (roll, pitch) in the travel frame [rad]: pitch + nose-down about the lateral axis,
     roll + right side down about the direction of travel."""
@@ -185,15 +197,8 @@ def run_trial3d(cfg: Trial3DConfig) -> dict:
     for c in cmds:  # precompute off the loop
         table.get(math.hypot(c[1], c[2]), c[3])
 
-    model = mujoco.MjModel.from_xml_path(os.path.join(HERE, "monopod3d.xml"))
-    data = mujoco.MjData(model)
+    model, data, sensors, torso, act, jadr = load_monopod3d()
     dt = model.opt.timestep
-    sensors = Sensors3D(model)
-    torso = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "torso")
-    act = {n: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, n)
-           for n in ("leg", "hip_roll", "hip_pitch")}
-    jadr = {n: model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)]
-            for n in ("hip_roll", "hip_pitch", "leg")}
 
     # Release at the template's apex of the commanded straight gait: CoM at (0, 0, h*), speed v*
     # along x, leg at rest length along the VBLA direction, torso upright.

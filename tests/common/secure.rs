@@ -114,6 +114,26 @@ pub fn interrupt(child: &mut Child) -> Option<i32> {
     wait_exit(child, Duration::from_secs(30))
 }
 
+/// Runs the calling test binary's ignored test `inner` inside a private network namespace
+/// (`tests/netns_run.sh`), bounded to 15 minutes; asserts that it passed.
+#[track_caller]
+pub fn run_in_namespace(inner: &str) {
+    let status = Command::new("timeout")
+        .args(["-k", "10", "900"])
+        .arg(manifest_dir().join("tests/netns_run.sh"))
+        .arg(std::env::current_exe().unwrap())
+        .args([
+            inner,
+            "--exact",
+            "--ignored",
+            "--nocapture",
+            "--test-threads=1",
+        ])
+        .status()
+        .expect("run tests/netns_run.sh");
+    assert!(status.success(), "{inner} failed: {status}");
+}
+
 /// The text of a log file (empty if unreadable).
 pub fn read(log: &Path) -> String {
     fs::read_to_string(log).unwrap_or_default()
