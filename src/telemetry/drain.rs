@@ -9,6 +9,7 @@ use std::time::{Duration, Instant};
 use super::convert::{event_message, finite_or_zero, tf_message, tick_messages};
 use super::diagnostics::{LoopDiagnostics, Timing, diagnostics_message};
 use super::sink::{TelemetrySink, TickMessages, Withheld};
+use super::summary::{RunTiming, Summary};
 use super::{IoCounters, Stamp, StampOrigin, Timebase};
 use crate::ros::msg::std_msgs::Header;
 use crate::rt::{EventRecord, FeedbackMode, RtStats, TickRecord};
@@ -27,52 +28,6 @@ pub struct DrainSettings {
     pub feedback: Option<FeedbackMode>,
 }
 
-/// What a run reports at its end (the node prints it; the benchmark reads it).
-#[derive(Clone, Debug, Default, serde::Serialize)]
-pub struct Summary {
-    /// Ticks drained over the run.
-    pub ticks: u64,
-    /// Loop-clock seconds from the first drained tick's deadline to the wake-up that processed
-    /// the last one (the loop's own clock, not the publishing thread's: a drain held up at the
-    /// start would otherwise shorten the span and report more than the rate).
-    pub elapsed_s: f64,
-    /// Mean tick rate (ticks − 1) / elapsed (Hz): below `rate_hz` only if the loop fell behind
-    /// its deadlines by the end of the run.
-    pub mean_rate_hz: f64,
-    /// Whether every tick index from the first to the last was seen (nothing skipped).
-    pub contiguous: bool,
-    /// Wake-up lateness p50 (µs).
-    pub wake_p50_us: f64,
-    /// Wake-up lateness p99 (µs).
-    pub wake_p99_us: f64,
-    /// Wake-up lateness max (µs).
-    pub wake_max_us: f64,
-    /// Wake-up lateness p99 after start-up: ticks from one second after the first (µs).
-    pub steady_wake_p99_us: f64,
-    /// Wake-up lateness max after start-up (µs).
-    pub steady_wake_max_us: f64,
-    /// Wake-up lateness max in the first second of ticks, start-up included (µs).
-    pub startup_wake_max_us: f64,
-    /// Caught-up ticks after start-up (part of `overruns`).
-    pub steady_overruns: u64,
-    /// Compute-and-hand-off time p50 (µs).
-    pub compute_p50_us: f64,
-    /// Compute-and-hand-off time p99 (µs).
-    pub compute_p99_us: f64,
-    /// Overruns (caught-up ticks).
-    pub overruns: u64,
-    /// Samples dropped by the loop's queue.
-    pub sample_drops: u64,
-    /// Events dropped.
-    pub event_drops: u64,
-    /// Rejected commands.
-    pub rejected_commands: u64,
-    /// Faults (falls, model errors).
-    pub faults: u64,
-    /// Publish calls that failed.
-    pub publish_errors: u64,
-}
-
 /// The diagnostics window, on the timebase's clock.
 enum Window {
     /// Every second of steady time, with the loop's wake-up and compute histograms.
@@ -80,9 +35,13 @@ enum Window {
         timing: Box<Timing>,
         start: Instant,
         next: Instant,
-        /// Loop times of the window's first and last tick: with simulated time the rate is
-        /// ticks per simulated second (wall time then only paces the window).
-        span: Option<(f64, f64)>,
+        /// Loop-clock time (ns) the window's ticks are counted from: the wake-up of the last
+        /// tick of the window before, or one period before the first tick's deadline. The rate
+        /// is ticks per second of the loop's clock (simulated time with `/clock`); the wall
+        /// clock only paces the window, so a publishing thread held up does not move the rate.
+        from_ns: Option<i64>,
+        /// Loop-clock wake-up (ns) of the window's last tick.
+        to_ns: Option<i64>,
     },
     /// Every second of loop time; ticks counted after the window's start.
     Offline { ticks: u64, start: f64, next: f64 },
@@ -98,16 +57,8 @@ pub struct Drain {
     rate_hz: f64,
     hardware_id: String,
     window: Window,
-    total: Option<Timing>,
-    /// The ticks from one second after the first (the run after start-up).
-    steady: Option<Timing>,
-    steady_overruns: u64,
-    startup_wake_max_ns: i64,
-    /// Index and loop-clock deadline (ns) of the first tick drained.
-    first: Option<(u64, i64)>,
-    /// Index and loop-clock wake-up time (ns) of the last tick drained.
-    last: Option<(u64, i64)>,
-    contiguous: bool,
+    /// The whole run's timing (live runs only).
+    run: Option<RunTiming>,
     last_sample: Option<TickRecord>,
 }
 
@@ -123,15 +74,16 @@ impl Drain {
         hardware_id: String,
     ) -> Self {
         let now = Instant::now();
-        let (window, total) = match (&timebase, Timing::new()) {
+        let (window, run) = match (&timebase, Timing::new()) {
             (Timebase::Live(_), Some(timing)) => (
                 Window::Live {
                     timing: Box::new(timing),
                     start: now,
                     next: now + Duration::from_secs(1),
-                    span: None,
+                    from_ns: None,
+                    to_ns: None,
                 },
-                Timing::new(),
+                Some(RunTiming::new()),
             ),
             _ => (
                 Window::Offline {
@@ -151,13 +103,7 @@ impl Drain {
             rate_hz,
             hardware_id,
             window,
-            steady: total.as_ref().and_then(|_| Timing::new()),
-            total,
-            steady_overruns: 0,
-            startup_wake_max_ns: 0,
-            first: None,
-            last: None,
-            contiguous: true,
+            run,
             last_sample: None,
         }
     }
@@ -230,30 +176,21 @@ impl Drain {
         Ok(())
     }
 
-    /// Bookkeeping of one drained tick: contiguity, the run's span, the window.
+    /// Bookkeeping of one drained tick: the run, the window.
     fn account(&mut self, r: &TickRecord) {
         match &mut self.window {
-            Window::Live { timing, span, .. } => {
-                let t = r.sample.t;
-                *span = Some(span.map_or((t, t), |(t0, _)| (t0, t)));
-                if let Some((k, _)) = self.last {
-                    self.contiguous &= r.k == k + 1 || RtStats::get(&self.stats.sample_drops) > 0;
-                }
-                // Times on the loop's clock: the deadline t_k and the wake-up that processed it.
-                let deadline = (t * 1e9).round() as i64;
-                let first = *self.first.get_or_insert((r.k, deadline));
-                self.last = Some((r.k, deadline.saturating_add(r.lateness_ns)));
+            Window::Live {
+                timing,
+                from_ns,
+                to_ns,
+                ..
+            } => {
+                let period_ns = (1e9 / self.rate_hz).round() as i64;
+                from_ns.get_or_insert(RunTiming::deadline_ns(r) - period_ns);
+                *to_ns = Some(RunTiming::wake_ns(r));
                 timing.record(r);
-                if let Some(total) = &mut self.total {
-                    total.record(r);
-                }
-                if deadline - first.1 >= 1_000_000_000 {
-                    if let Some(steady) = &mut self.steady {
-                        steady.record(r);
-                    }
-                    self.steady_overruns += u64::from(r.caught_up);
-                } else {
-                    self.startup_wake_max_ns = self.startup_wake_max_ns.max(r.lateness_ns);
+                if let Some(run) = &mut self.run {
+                    run.record(r, RtStats::get(&self.stats.sample_drops) > 0);
                 }
             }
             Window::Offline { ticks, start, .. } => {
@@ -313,28 +250,27 @@ impl Drain {
                 timing,
                 start,
                 next,
-                span,
+                from_ns,
+                to_ns,
             } => {
                 let elapsed = start.elapsed().as_secs_f64();
-                let simulated = matches!(self.timebase, Timebase::Live(StampOrigin::Sim(_)));
-                // Simulated time: ticks per simulated second of the window (each tick stands for
-                // 1/rate_hz of it), and how fast simulated time ran against the wall clock.
-                let sim_span = span
-                    .take()
-                    .map(|(t0, t1)| t1 - t0 + 1.0 / self.rate_hz)
-                    .unwrap_or(0.0);
-                let denominator = if simulated { sim_span } else { elapsed };
-                d.rate_hz_achieved = if denominator > 0.0 {
-                    timing.ticks as f64 / denominator
+                // The loop-clock span of the window's ticks; the next window counts from its end
+                // (a window without ticks leaves it, so the next one spans the gap).
+                let span = match (*from_ns, *to_ns) {
+                    (Some(from), Some(to)) if timing.ticks > 0 => {
+                        *from_ns = Some(to);
+                        (to - from) as f64 / 1e9
+                    }
+                    _ => 0.0,
+                };
+                d.rate_hz_achieved = if span > 0.0 {
+                    timing.ticks as f64 / span
                 } else {
                     0.0
                 };
-                if simulated {
-                    d.realtime_factor = Some(if elapsed > 0.0 {
-                        sim_span / elapsed
-                    } else {
-                        0.0
-                    });
+                if matches!(self.timebase, Timebase::Live(StampOrigin::Sim(_))) {
+                    // How fast simulated time ran against the wall clock.
+                    d.realtime_factor = Some(if elapsed > 0.0 { span / elapsed } else { 0.0 });
                 }
                 d.jitter_p50_us = Timing::us(&timing.wake, 0.5);
                 d.jitter_p99_us = Timing::us(&timing.wake, 0.99);
@@ -363,39 +299,12 @@ impl Drain {
         d
     }
 
-    /// The run so far: span, rate, timing and counters.
+    /// The run so far: span, rate, timing and counters (zero offline: no loop clock).
     pub fn summary(&self) -> Summary {
-        let (ticks, elapsed_s) = match (self.first, self.last) {
-            (Some((k0, t0)), Some((k1, t1))) => (k1 - k0 + 1, (t1 - t0) as f64 / 1e9),
-            _ => (0, 0.0),
-        };
-        let q = |f: fn(&Timing) -> f64| self.total.as_ref().map_or(0.0, f);
-        let qs = |f: fn(&Timing) -> f64| self.steady.as_ref().map_or(0.0, f);
-        Summary {
-            ticks,
-            elapsed_s,
-            mean_rate_hz: if elapsed_s > 0.0 {
-                (ticks.saturating_sub(1)) as f64 / elapsed_s
-            } else {
-                0.0
-            },
-            contiguous: self.contiguous,
-            wake_p50_us: q(|t| Timing::us(&t.wake, 0.5)),
-            wake_p99_us: q(|t| Timing::us(&t.wake, 0.99)),
-            wake_max_us: q(|t| Timing::max_us(&t.wake)),
-            steady_wake_p99_us: qs(|t| Timing::us(&t.wake, 0.99)),
-            steady_wake_max_us: qs(|t| Timing::max_us(&t.wake)),
-            startup_wake_max_us: self.startup_wake_max_ns as f64 / 1e3,
-            steady_overruns: self.steady_overruns,
-            compute_p50_us: q(|t| Timing::us(&t.compute, 0.5)),
-            compute_p99_us: q(|t| Timing::us(&t.compute, 0.99)),
-            overruns: RtStats::get(&self.stats.overruns),
-            sample_drops: RtStats::get(&self.stats.sample_drops),
-            event_drops: RtStats::get(&self.stats.event_drops),
-            rejected_commands: self.counters.rejected.load(Ordering::Relaxed),
-            faults: RtStats::get(&self.stats.faults),
-            publish_errors: self.counters.publish_errors.load(Ordering::Relaxed),
-        }
+        self.run
+            .as_ref()
+            .map(|run| run.summary(&self.stats, &self.counters))
+            .unwrap_or_default()
     }
 }
 
@@ -405,9 +314,9 @@ mod tests {
     use crate::model::running::RunningParams;
     use crate::rt::{Capacities, ResetPoint, rt_pair};
 
-    /// Counts what it is given; publishes nothing.
+    /// Counts what it is given and keeps each window's `rate_hz_achieved`; publishes nothing.
     #[derive(Default)]
-    struct Count(u64);
+    struct Count(u64, Vec<f64>);
 
     impl TelemetrySink for Count {
         type Error = std::convert::Infallible;
@@ -425,13 +334,58 @@ mod tests {
         fn diagnostics(
             &mut self,
             _: Stamp,
-            _: crate::ros::msg::diagnostic_msgs::DiagnosticArray,
+            m: crate::ros::msg::diagnostic_msgs::DiagnosticArray,
         ) -> Result<(), Self::Error> {
+            let rate = m.status[0].values.iter().find(|kv| kv.key == "rate_hz_achieved");
+            self.1.extend(rate.and_then(|kv| kv.value.parse::<f64>().ok()));
             Ok(())
         }
         fn withheld(&mut self, _: f64, _: Withheld) -> Result<(), Self::Error> {
             Ok(())
         }
+    }
+
+    fn settings() -> DrainSettings {
+        DrainSettings {
+            frame: "odom".into(),
+            publish_tf: false,
+            regulating: false,
+            feedback: None,
+        }
+    }
+
+    /// `/diagnostics`' rate is ticks per second of the loop's clock: a window drained 50 ms late
+    /// by the publishing thread still reports the 1000 Hz the loop kept, and a loop that falls
+    /// 100 ms behind over the next window reports 1000 ticks in 1.1 s. (The wall clock only
+    /// decides when a window closes, hence the sleeps; no value depends on them.)
+    #[test]
+    fn the_diagnostics_rate_is_timed_by_the_loop() {
+        let start = ResetPoint::limit_cycle(RunningParams::marathon()).expect("limit cycle");
+        let (mut core, io) =
+            rt_pair(start, start.speed, 1000.0, Capacities::default()).expect("loop");
+        let mut drain = Drain::new(
+            io.samples,
+            io.events,
+            io.stats,
+            Arc::new(IoCounters::default()),
+            Timebase::Live(StampOrigin::Fixed(0)),
+            1000.0,
+            "test".into(),
+        );
+        let mut sink = Count::default();
+        for k in 0..1000 {
+            assert_eq!(core.run_due(core.deadline_ns(k)), 1);
+        }
+        std::thread::sleep(Duration::from_millis(1050));
+        let Ok(()) = drain.drain(&mut sink, &settings());
+        assert_eq!(sink.1, [1000.0]);
+        // Ticks 1000–1999 processed at one wake-up 100 ms after tick 1999's deadline.
+        assert_eq!(core.run_due(core.deadline_ns(1999) + 100_000_000), 1000);
+        std::thread::sleep(Duration::from_millis(1000));
+        let Ok(()) = drain.drain(&mut sink, &settings());
+        assert_eq!(sink.0, 2000);
+        assert_eq!(sink.1.len(), 2);
+        assert!((sink.1[1] - 1000.0 / 1.1).abs() < 1e-3, "{:?}", sink.1);
     }
 
     /// A loop that starts 30 ms late (its first wake-up catches up ticks 0–30, as after a slow
@@ -457,13 +411,7 @@ mod tests {
             "test".into(),
         );
         let mut sink = Count::default();
-        let settings = DrainSettings {
-            frame: "odom".into(),
-            publish_tf: false,
-            regulating: false,
-            feedback: None,
-        };
-        let Ok(()) = drain.drain(&mut sink, &settings);
+        let Ok(()) = drain.drain(&mut sink, &settings());
         assert_eq!(sink.0, 3001);
         let s = drain.summary();
         assert_eq!(s.ticks, 3001);

@@ -16,6 +16,7 @@
 //! - [`convert`]: samples and events to messages.
 //! - [`diagnostics`]: the `/diagnostics` window and message.
 //! - [`sink`]: what a destination implements; [`drain`]: the one drain of the loop's queues.
+//! - [`summary`]: what a live run reports at its end.
 //!
 //! No middleware here: the ROS types are the plain structs of [`crate::ros`].
 
@@ -25,9 +26,11 @@ pub mod drain;
 pub mod measured;
 pub mod sink;
 pub mod stamp;
+pub mod summary;
 pub mod topics;
 
-pub use self::drain::{Drain, DrainSettings, Summary};
+pub use self::drain::{Drain, DrainSettings};
+pub use self::summary::Summary;
 pub use self::measured::{MeasuredRejection, measured_state};
 pub use self::sink::{TelemetrySink, TickMessages};
 pub use self::stamp::{Stamp, StampOrigin, Timebase};
