@@ -35,6 +35,7 @@ fn python_dds_peer_tests() {
         "node_faults.py",
         "node_feedback.py",
         "node_steering.py",
+        "node_threads.py",
     ];
     // Every wait inside is bounded; `timeout` bounds the whole run as well.
     let mut cmd = Command::new("timeout");

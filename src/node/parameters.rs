@@ -6,23 +6,25 @@ use crate::model::running::{PARAMETER_NAMES, RunningParams};
 use crate::rt::{FeedbackMode, FeedbackSettings, ResetPoint, SpeedLimits};
 
 /// Parameters that only take effect at start-up; a run-time change to another value is refused.
-pub const READ_ONLY: [&str; 6] = [
+pub const READ_ONLY: [&str; 7] = [
     "rate_hz",
     "use_sim_time",
     "realtime_priority",
+    "dds_realtime_priority",
     "lock_memory",
     "lifecycle",
     "planar",
 ];
 
 /// The node's own parameters (besides the model's [`PARAMETER_NAMES`]).
-pub const NODE_PARAMETERS: [&str; 13] = [
+pub const NODE_PARAMETERS: [&str; 14] = [
     "rate_hz",
     "world_frame",
     "use_sim_time",
     "min_speed",
     "max_speed",
     "realtime_priority",
+    "dds_realtime_priority",
     "lock_memory",
     "publish_tf",
     "feedback",
@@ -55,6 +57,9 @@ pub struct NodeConfig {
     pub limits: SpeedLimits,
     /// SCHED_FIFO priority of the loop thread, 0 = off.
     pub realtime_priority: u8,
+    /// SCHED_FIFO priority of the DDS side (RustDDS's threads, the publishing thread, the
+    /// command intake), below the loop's; 0 = off.
+    pub dds_realtime_priority: u8,
     /// `mlockall` at start-up.
     pub lock_memory: bool,
     /// Publish `/tf` world_frame → `com`.
@@ -82,6 +87,7 @@ impl Default for NodeConfig {
                 max_speed: 10.0,
             },
             realtime_priority: 0,
+            dds_realtime_priority: 0,
             lock_memory: false,
             publish_tf: false,
             feedback: FeedbackSettings::default(),
@@ -133,6 +139,10 @@ impl NodeConfig {
                 "realtime_priority",
                 ParameterValue::Integer(i64::from(self.realtime_priority)),
             ),
+            (
+                "dds_realtime_priority",
+                ParameterValue::Integer(i64::from(self.dds_realtime_priority)),
+            ),
             ("lock_memory", ParameterValue::Boolean(self.lock_memory)),
             ("publish_tf", ParameterValue::Boolean(self.publish_tf)),
             (
@@ -155,6 +165,37 @@ impl NodeConfig {
         let mut c = self.clone();
         c.set_one(name, value)?;
         c.check()?;
+        Ok(c)
+    }
+
+    /// The start-up configuration from `(name, value, origin)`: each value set (its type and
+    /// form checked), then the whole checked once, so that the order of `-p` and parameter
+    /// files does not matter for checks that span parameters (`dds_realtime_priority` below
+    /// `realtime_priority`, `min_speed` ≤ `max_speed`). An error names the origin of each
+    /// parameter it is about.
+    pub fn with_start_up<O: std::fmt::Display>(
+        &self,
+        params: impl IntoIterator<Item = (String, ParameterValue, O)>,
+    ) -> Result<NodeConfig, String> {
+        let mut c = self.clone();
+        let mut origins = Vec::new();
+        for (name, value, origin) in params {
+            c.set_one(&name, &value)
+                .map_err(|e| format!("{e} ({origin})"))?;
+            origins.push((name, origin.to_string()));
+        }
+        c.check().map_err(|e| {
+            let named: Vec<&str> = origins
+                .iter()
+                .filter(|(n, _)| e.contains(&format!("`{n}`")))
+                .map(|(_, o)| o.as_str())
+                .collect();
+            if named.is_empty() {
+                e
+            } else {
+                format!("{e} ({})", named.join(", "))
+            }
+        })?;
         Ok(c)
     }
 
@@ -189,6 +230,16 @@ impl NodeConfig {
                 other => {
                     return Err(format!(
                         "parameter `realtime_priority` must be an integer in [0, 99] (0 = off), got {other:?}"
+                    ));
+                }
+            },
+            "dds_realtime_priority" => match value {
+                ParameterValue::Integer(i) if (0..=98).contains(i) => {
+                    c.dds_realtime_priority = *i as u8
+                }
+                other => {
+                    return Err(format!(
+                        "parameter `dds_realtime_priority` must be an integer in [0, 98] (0 = off), got {other:?}"
                     ));
                 }
             },
@@ -237,6 +288,20 @@ impl NodeConfig {
             return Err(format!(
                 "parameter `rate_hz` = {} is invalid: must be in [1, 10000] Hz",
                 self.rate_hz
+            ));
+        }
+        // The DDS side must never preempt the loop it delivers for.
+        if self.dds_realtime_priority > 0 && self.dds_realtime_priority >= self.realtime_priority
+        {
+            return Err(format!(
+                "parameter `dds_realtime_priority` = {} is invalid: must be below the loop's `realtime_priority` = {}{}",
+                self.dds_realtime_priority,
+                self.realtime_priority,
+                if self.realtime_priority == 0 {
+                    " (set the loop's first: a real-time DDS side above a loop at normal priority would preempt it)"
+                } else {
+                    ""
+                }
             ));
         }
         let l = self.limits;
@@ -412,6 +477,32 @@ mod tests {
         assert!(
             c.with_runnable("publish_tf", &ParameterValue::Boolean(true))
                 .is_ok()
+        );
+    }
+
+    #[test]
+    fn the_dds_priority_stays_below_the_loops_in_any_order() {
+        let c = NodeConfig::default();
+        let i = |n: &str, v: i64| (n.to_string(), ParameterValue::Integer(v), "test");
+        let both = c
+            .with_start_up([i("dds_realtime_priority", 60), i("realtime_priority", 80)])
+            .expect("60 below 80, given first");
+        assert_eq!((both.realtime_priority, both.dds_realtime_priority), (80, 60));
+        for (dds, rt) in [(80, 80), (81, 80), (10, 0)] {
+            let e = c.with_start_up([i("realtime_priority", rt), i("dds_realtime_priority", dds)]);
+            assert!(
+                e.as_ref()
+                    .is_err_and(|e| e.contains("must be below the loop's")),
+                "{dds} / {rt}: {e:?}"
+            );
+        }
+        assert!(
+            c.with("dds_realtime_priority", &ParameterValue::Integer(99))
+                .is_err_and(|e| e.contains("[0, 98]"))
+        );
+        assert!(
+            both.with_at_run_time("dds_realtime_priority", &ParameterValue::Integer(50))
+                .is_err_and(|e| e.contains("read-only"))
         );
     }
 

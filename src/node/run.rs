@@ -70,6 +70,14 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
     }
     // Before any DDS entity: an Enforce failure exits here, with the file and the reason.
     let security = secure::resolve(&startup, &env, &SecurityEnv::from_env())?;
+    // The DDS side's priority, set on this thread before the participant exists: the threads
+    // started after it inherit it (RustDDS's event loop and discovery, the spinner's executor,
+    // the publishing thread), and this thread takes the commands. The worker leaves it; the
+    // loop sets its own, above it.
+    let dds_priority = config.dds_realtime_priority;
+    let dds_priority_refused = (dds_priority > 0)
+        .then(|| crate::rt::set_current_fifo(dds_priority).err())
+        .flatten();
     let ctx = context(env, &security)?;
 
     // The loop's command slots are connected at configure; until then they lead nowhere.
@@ -123,6 +131,17 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
     let log = Logger::new(&node, min_level);
     for w in &startup.warnings {
         log.log(LogLevel::Warn, w);
+    }
+    match dds_priority_refused {
+        Some(e) => log.log(
+            LogLevel::Warn,
+            &format!("dds_realtime_priority: {e}; the DDS side runs with the default scheduler (needs CAP_SYS_NICE or an rtprio limit)"),
+        ),
+        None if dds_priority > 0 => log.log(
+            LogLevel::Info,
+            &format!("DDS side (RustDDS's threads, qg-pub, command intake) at SCHED_FIFO {dds_priority}, below the loop's {}", config.realtime_priority),
+        ),
+        None => {}
     }
     match &security {
         Security::Off => {}

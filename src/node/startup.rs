@@ -103,12 +103,12 @@ pub fn startup(argv: &[String]) -> Result<Startup, NodeError> {
             known.join(", ")
         )));
     }
-    let mut config = NodeConfig::default();
-    for p in set.iter() {
-        config = config
-            .with(&p.name, &to_ros(&p.value))
-            .map_err(|e| NodeError::Config(format!("{e} ({})", p.origin)))?;
-    }
+    let config = NodeConfig::default()
+        .with_start_up(
+            set.iter()
+                .map(|p| (p.name.clone(), to_ros(&p.value), &p.origin)),
+        )
+        .map_err(NodeError::Config)?;
     let log_level = args.log_level.map(log_level_number).unwrap_or(20);
     let warnings = set
         .unmatched_files()

@@ -27,6 +27,11 @@ pub(crate) fn spawn(
     std::thread::Builder::new()
         .name("qg-lc".into())
         .spawn(move || {
+            // Started by a thread of the DDS side, it may have inherited its real-time policy
+            // (`dds_realtime_priority`): shooting for tens of ms must not hold a core at it.
+            if let Err(e) = crate::rt::leave_realtime() {
+                log.log(LogLevel::Warn, &format!("qg-lc: {e}"));
+            }
             while !stop.load(Ordering::Relaxed) {
                 let Ok(mut job) = jobs.recv_timeout(Duration::from_millis(100)) else {
                     continue;

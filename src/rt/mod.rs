@@ -38,4 +38,4 @@ pub use self::core::{Capacities, MAX_CATCH_UP, RtCore, RtIo, rt_pair};
 pub use self::feedback::{FeedbackMode, FeedbackSettings, MeasuredState};
 pub use self::records::{EventRecord, Fault, ResyncCorrection, SteeringState, TickRecord};
 pub use self::stats::RtStats;
-pub use self::thread::{RtOptions, RtThread, apply_rt_options};
+pub use self::thread::{RtOptions, RtThread, apply_rt_options, leave_realtime, set_current_fifo};

@@ -29,27 +29,52 @@ pub fn apply_rt_options(opts: RtOptions) -> Vec<String> {
             ));
         }
     }
-    if opts.priority > 0 {
-        use thread_priority::{
-            RealtimeThreadSchedulePolicy, ThreadPriority, ThreadSchedulePolicy,
-            set_thread_priority_and_policy, thread_native_id,
-        };
-        let priority = ThreadPriority::Crossplatform(
-            thread_priority::ThreadPriorityValue::try_from(opts.priority.min(99))
-                .unwrap_or_default(),
-        );
-        if let Err(e) = set_thread_priority_and_policy(
-            thread_native_id(),
-            priority,
-            ThreadSchedulePolicy::Realtime(RealtimeThreadSchedulePolicy::Fifo),
-        ) {
-            warnings.push(format!(
-                "realtime_priority: SCHED_FIFO {} refused ({e:?}); running with the default scheduler (needs CAP_SYS_NICE or an rtprio limit)",
-                opts.priority
-            ));
-        }
+    if opts.priority > 0
+        && let Err(e) = set_current_fifo(opts.priority)
+    {
+        warnings.push(format!(
+            "realtime_priority: {e}; running with the default scheduler (needs CAP_SYS_NICE or an rtprio limit)"
+        ));
     }
     warnings
+}
+
+/// Puts the calling thread on SCHED_FIFO at `priority` (1–99). Threads it creates afterwards
+/// inherit the policy (pthreads' default, PTHREAD_INHERIT_SCHED): this is how threads that a
+/// library starts, such as RustDDS's, are given a priority.
+pub fn set_current_fifo(priority: u8) -> Result<(), String> {
+    use thread_priority::{
+        RealtimeThreadSchedulePolicy, ThreadPriority, ThreadPriorityValue, ThreadSchedulePolicy,
+        set_thread_priority_and_policy, thread_native_id,
+    };
+    let value = ThreadPriorityValue::try_from(priority.clamp(1, 99))
+        .map_err(|e| format!("SCHED_FIFO {priority}: {e}"))?;
+    set_thread_priority_and_policy(
+        thread_native_id(),
+        ThreadPriority::Crossplatform(value),
+        ThreadSchedulePolicy::Realtime(RealtimeThreadSchedulePolicy::Fifo),
+    )
+    .map_err(|e| format!("SCHED_FIFO {priority} refused ({e:?})"))
+}
+
+/// Returns the calling thread to the default policy (SCHED_OTHER) if it inherited a real-time
+/// one: for a thread of long computations that must not hold a core against the system.
+pub fn leave_realtime() -> Result<(), String> {
+    use thread_priority::{
+        NormalThreadSchedulePolicy, ThreadPriority, ThreadPriorityOsValue, ThreadSchedulePolicy,
+        set_thread_priority_and_policy, thread_native_id, thread_schedule_policy,
+    };
+    match thread_schedule_policy() {
+        Ok(ThreadSchedulePolicy::Realtime(_)) => set_thread_priority_and_policy(
+            thread_native_id(),
+            // Static priority 0 and nice 0: the default thread's.
+            ThreadPriority::Os(ThreadPriorityOsValue::default()),
+            ThreadSchedulePolicy::Normal(NormalThreadSchedulePolicy::Other),
+        )
+        .map_err(|e| format!("SCHED_OTHER refused ({e:?})")),
+        Ok(ThreadSchedulePolicy::Normal(_)) => Ok(()),
+        Err(e) => Err(format!("scheduling policy unknown ({e:?})")),
+    }
 }
 
 /// A running loop thread.
