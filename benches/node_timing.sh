@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Timing run: quartic_gait_node at 1 kHz with a Cyclone DDS peer and, in the same run, a bare
 # reference timer loop (benches/ref_timer.c: clock_nanosleep on absolute 1 ms deadlines, no
-# model, no DDS) at the node's scheduling policy, then the bare ros2-client publisher
-# (benches/bare_publisher.rs: the node's topics, messages and QoS, no model, no loop thread)
-# with the same peer. Runs inside a private network namespace when possible.
+# model, no DDS) at the node's scheduling policy, and beside them, over the same window, the
+# bare ros2-client publisher (benches/bare_publisher.rs: the node's topics, messages and QoS, no
+# model, no loop thread) with a peer of its own on the next domain. Runs inside a private
+# network namespace when possible.
 #
 #   benches/node_timing.sh [--load N] [SECONDS]   (needs QG_PYTHON or .venv with cyclonedds)
 #
@@ -13,7 +14,10 @@
 #                   "--ros-args -p realtime_priority:=80 -p lock_memory:=true"; the reference loop
 #                   then runs at SCHED_FIFO 80 with mlockall too, so both face the same load
 #                   under the same policy.
-#   QG_NO_BARE=1    skip the bare publisher phase.
+#   QG_NO_BARE=1    skip the bare publisher.
+#   QG_NODE_CPUS, QG_BARE_CPUS   CPU lists (taskset -c) for the node and the bare publisher.
+#   QG_PEER_PRIO=N  run the peers at SCHED_FIFO N (stamp-to-receive under load then measures
+#                   the node's delivery, not the peer's own wake-ups behind the load).
 #   QG_PERF=PATH    also `perf record` the node over its window into PATH.node (perf adds its
 #                   own CPU: the figures of such a run are not the node's alone).
 #
@@ -56,10 +60,12 @@ node="${QG_NODE_BIN:-$root/target/release/quartic_gait_node}"
 node_args="${QG_NODE_ARGS:-}"
 
 # The node's policy, read from its arguments, for the reference loop.
-prio=$(sed -n 's/.*realtime_priority:=\([0-9]*\).*/\1/p' <<<"$node_args")
+# (`realtime_priority`, not `dds_realtime_priority`: the character before it is not `_`.)
+prio=$(sed -n 's/\(^\|.*[^_]\)realtime_priority:=\([0-9]*\).*/\2/p' <<<"$node_args")
 prio="${prio:-0}"
 lock=0
 if grep -q 'lock_memory:=true' <<<"$node_args"; then lock=1; fi
+dds_prio=$(sed -n 's/.*dds_realtime_priority:=\([0-9]*\).*/\1/p' <<<"$node_args")
 
 # Every child is listed here and stopped by the trap, whichever way the script ends.
 pids=()
@@ -71,7 +77,7 @@ stop_all() {
 trap stop_all EXIT
 trap 'exit 130' INT TERM
 
-# Busy loops, each bounded by `timeout` to the run's whole length (node and bare phases plus
+# Busy loops, each bounded by `timeout` to the run's whole length (the run plus
 # discovery), so none can outlive the run even if this script is killed with SIGKILL.
 for _ in $(seq 1 "$load"); do
   timeout $((2 * secs + 60)) sh -c 'while :; do :; done' &
@@ -88,57 +94,68 @@ thread_ticks() {
 }
 proc_ticks() { awk '{ s = $0; i = index(s, ") "); split(substr(s, i + 2), a, " "); print a[12] + a[13] }' "/proc/$1/stat"; }
 
-# One phase: a program, the peer, 3 s of discovery, then CPU over (SECONDS - 5) s. With a
-# reference loop ($3 = 1), it runs over that window; else the window is a sleep.
-phase() {
-  local tag="$1" with_ref="$2"; shift 2
-  "$@" > "$out/$tag.log" 2>&1 &
-  local pid=$!
-  pids+=("$pid")
-  PYTHONPATH="$root/tests/peers:$root/tests/peers/ros" timeout $((secs + 60)) "$py" \
-    "$root/tests/peers/node_bench_peer.py" "$secs" > "$out/$tag.peer.json" &
-  local peer=$!
-  pids+=("$peer")
-  sleep 3
-  thread_ticks "$pid" > "$out/$tag.threads0"
-  local c0 t0 c1 t1
-  c0=$(proc_ticks "$pid")
-  t0=$(date +%s.%N)
-  if [ "$with_ref" = 1 ] && [ -n "${QG_PERF:-}" ]; then
-    # A sampled profile of the window (software clock: this VM has no PMU); bounded by -- sleep.
-    perf record -q -e cpu-clock -F 1999 -g -p "$pid" -o "$QG_PERF.$tag" -- sleep "$((secs - 5))" \
-      > "$out/$tag.perf.log" 2>&1 &
-    pids+=($!)
-  fi
-  if [ "$with_ref" = 1 ]; then
-    "$out/ref_timer" "$((secs - 5))" 1000000 "$prio" "$lock" > "$out/ref.json"
-  else
-    sleep "$((secs - 5))"
-  fi
-  c1=$(proc_ticks "$pid")
-  t1=$(date +%s.%N)
-  thread_ticks "$pid" > "$out/$tag.threads1"
-  wait "$peer" || true
-  kill -INT "$pid" 2>/dev/null || true
-  wait "$pid" || true
+# The peer: at SCHED_FIFO $QG_PEER_PRIO if set, so that under load its own wake-ups do not
+# hide the node's delivery (stamp-to-receive is then the node's DDS side plus the wire).
+peer_cmd=()
+if [ -n "${QG_PEER_PRIO:-}" ]; then peer_cmd=(chrt -f "$QG_PEER_PRIO"); fi
+
+# Starts a program ($1 tag, $2 domain, then the command) and its peer on that domain.
+declare -A prog_pid peer_pid
+start() {
+  local tag="$1" domain="$2"; shift 2
+  ROS_DOMAIN_ID="$domain" "$@" > "$out/$tag.log" 2>&1 &
+  prog_pid[$tag]=$!
+  pids+=($!)
+  QG_DOMAIN_ID="$domain" PYTHONPATH="$root/tests/peers:$root/tests/peers/ros" timeout $((secs + 60)) \
+    "${peer_cmd[@]}" "$py" "$root/tests/peers/node_bench_peer.py" "$secs" > "$out/$tag.peer.json" &
+  peer_pid[$tag]=$!
+  pids+=($!)
+}
+snapshot() {  # $1 tag, $2 0|1: per-thread and process CPU ticks, and the time
+  thread_ticks "${prog_pid[$1]}" > "$out/$1.threads$2"
+  proc_ticks "${prog_pid[$1]}" > "$out/$1.ticks$2"
+  date +%s.%N > "$out/$1.time$2"
+}
+finish() {  # $1 tag: waits for its peer, stops the program, writes its CPU % and window
+  wait "${peer_pid[$1]}" || true
+  kill -INT "${prog_pid[$1]}" 2>/dev/null || true
+  wait "${prog_pid[$1]}" || true
   local hz
   hz=$(getconf CLK_TCK)
-  echo "($c1 - $c0) / $hz / ($t1 - $t0) * 100" | bc -l > "$out/$tag.cpu"
-  echo "$t1 - $t0" | bc -l > "$out/$tag.window"
+  echo "($(cat "$out/$1.ticks1") - $(cat "$out/$1.ticks0")) / $hz / ($(cat "$out/$1.time1") - $(cat "$out/$1.time0")) * 100" | bc -l > "$out/$1.cpu"
+  echo "$(cat "$out/$1.time1") - $(cat "$out/$1.time0")" | bc -l > "$out/$1.window"
 }
 
+# The node and the bare publisher run at the same time, each with its own peer on its own
+# domain, and their CPU is read over the same window: both see the machine at the same speed
+# (run one after the other, the machine's speed moved by more than their difference). Then
+# 3 s of discovery, and the window of (SECONDS - 5) s, over which the reference loop runs.
+tags=(node)
 # shellcheck disable=SC2086
-phase node 1 "$node" $node_args
+start node "$ROS_DOMAIN_ID" ${QG_NODE_CPUS:+taskset -c "$QG_NODE_CPUS"} "$node" $node_args
 if [ -n "${QG_BARE_BIN:-}" ]; then
   # Ends by itself after SECONDS + 2 (the peer's first sample comes after discovery).
-  phase bare 0 "$QG_BARE_BIN" "$((secs + 2))"
+  start bare "$((ROS_DOMAIN_ID + 1))" ${QG_BARE_CPUS:+taskset -c "$QG_BARE_CPUS"} "$QG_BARE_BIN" "$((secs + 2))"
+  tags+=(bare)
 fi
+sleep 3
+for t in "${tags[@]}"; do snapshot "$t" 0; done
+if [ -n "${QG_PERF:-}" ]; then
+  # A sampled profile of the window (software clock: this VM has no PMU); bounded by -- sleep.
+  perf record -q -e cpu-clock -F 1999 -g -p "${prog_pid[node]}" -o "$QG_PERF.node" -- sleep "$((secs - 5))" \
+    > "$out/node.perf.log" 2>&1 &
+  pids+=($!)
+fi
+"$out/ref_timer" "$((secs - 5))" 1000000 "$prio" "$lock" > "$out/ref.json"
+for t in "${tags[@]}"; do snapshot "$t" 1; done
+for t in "${tags[@]}"; do finish "$t"; done
 
 summary=$(grep '^QG_SUMMARY ' "$out/node.log" | sed 's/^QG_SUMMARY //')
-"$py" - "$summary" "$out" "$load" "$prio" "$lock" "$(getconf CLK_TCK)" <<'PY'
+"$py" - "$summary" "$out" "$load" "$prio" "$lock" "$(getconf CLK_TCK)" "${dds_prio:-0}" <<'PY'
 import json, os, sys
 node, out = json.loads(sys.argv[1]), sys.argv[2]
 load, prio, lock, hz = int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]), int(sys.argv[6])
+dds_prio = int(sys.argv[7] or 0)
 ref = json.load(open(os.path.join(out, "ref.json")))
 def rd(name, default=None):
     p = os.path.join(out, name)
@@ -146,7 +163,11 @@ def rd(name, default=None):
 peer = json.loads(rd("node.peer.json", "{}"))
 cpu = float(rd("node.cpu"))
 policy = f"SCHED_FIFO {prio}" if prio else "SCHED_OTHER"
-print(f"conditions            {load} busy loop(s); node and reference at {policy}{', mlockall' if lock else ''}")
+peer_prio = os.environ.get("QG_PEER_PRIO", "")
+print(f"conditions            {load} busy loop(s); node loop and reference at {policy}{', mlockall' if lock else ''};"
+      f" node DDS side at {'SCHED_FIFO ' + str(dds_prio) if dds_prio else 'SCHED_OTHER'};"
+      f" peers at {'SCHED_FIFO ' + peer_prio if peer_prio else 'SCHED_OTHER'}"
+      f"{'; node and bare publisher side by side' if rd('bare.cpu') else ''}")
 goal = 1.5 * ref["wake_p99_us"] + 20
 print(f"node ticks            {node['ticks']} over {node['elapsed_s']:.2f} s, mean rate {node['mean_rate_hz']:.3f} Hz"
       f" ({(node['mean_rate_hz'] / 1000 - 1) * 100:+.4f} %), contiguous={node['contiguous']}, overruns {node['overruns']},"
