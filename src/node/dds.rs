@@ -235,6 +235,12 @@ impl PublishLoop {
     /// managed node configured again publishes on the same ones).
     pub fn run(mut self) -> (Summary, Publishers) {
         let mut buf = [0u8; 8];
+        let mut settings = DrainSettings {
+            frame: String::new(),
+            publish_tf: false,
+            regulating: false,
+            feedback: None,
+        };
         while !self.stop.load(Ordering::Relaxed) {
             {
                 let mut fds = [rustix::event::PollFd::new(
@@ -248,16 +254,18 @@ impl PublishLoop {
                 let _ = rustix::event::poll(&mut fds, Some(&timeout));
             }
             let _ = rustix::io::read(&self.wake, &mut buf);
-            let settings = {
+            {
                 let mut c = lock(&self.control);
                 c.flush();
-                DrainSettings {
-                    frame: c.config.world_frame.clone(),
-                    publish_tf: c.config.publish_tf,
-                    regulating: c.regulating(),
-                    feedback: Some(c.config.feedback.mode),
+                // Read at every wake-up (a parameter may have changed), the frame copied only
+                // when it did: no allocation per tick.
+                if settings.frame != c.config.world_frame {
+                    settings.frame.clone_from(&c.config.world_frame);
                 }
-            };
+                settings.publish_tf = c.config.publish_tf;
+                settings.regulating = c.regulating();
+                settings.feedback = Some(c.config.feedback.mode);
+            }
             let Ok(()) = self.drain.drain(&mut self.sink, &settings);
         }
         (self.drain.summary(), self.sink.pubs)

@@ -5,7 +5,8 @@
 //! `worker.rs`: Newton shooting for each new parameter set, a speed controller for each
 //! `cmd_vel`), the smol executor running the Spinner (discovery, parameter services, rosout),
 //! and the main thread taking `cmd_vel`, `cmd_amplitude`, `measured_odom` and `/clock`
-//! ([`run()`]).
+//! ([`run()`]). With `dds_realtime_priority` every thread but the worker runs SCHED_FIFO, the
+//! loop above the rest (docs/node.md, "Threads and real-time settings").
 //!
 //! Speed regulation: an accepted `cmd_vel` asks the worker for a
 //! [`crate::analysis::regulation::SpeedController`] (the feed-forward δ(v_c) and the
@@ -29,6 +30,7 @@ pub mod parameters;
 pub mod qos;
 mod run;
 pub mod secure;
+mod service_layout;
 mod startup;
 mod worker;
 

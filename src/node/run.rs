@@ -11,7 +11,7 @@ use futures::future::Either;
 use futures::{FutureExt, StreamExt};
 use ros2_client::dds::rustdds::DomainParticipantBuilder;
 use ros2_client::ros2::LogLevel;
-use ros2_client::{Context, NodeName, NodeOptions, ServiceMapping};
+use ros2_client::{Context, NodeName, NodeOptions};
 
 use super::control::{Commands, Control, Job};
 use super::dds::{Publishers, TopicFactory};
@@ -20,6 +20,7 @@ use super::lifecycle::{Callback, Machine, Outcome};
 use super::lifecycle_server::{self as lcs, LifecycleServers};
 use super::log::{Logger, Rejections};
 use super::secure::{self, Security, SecurityEnv};
+use super::service_layout::ServiceLayout;
 use super::startup::{Startup, startup};
 use super::{DdsEnv, NodeError, dds_error, lock};
 use crate::ros::msg::lifecycle_msgs::ChangeStateResponse;
@@ -312,47 +313,6 @@ pub fn run_with(startup: Startup, env: DdsEnv) -> Result<Summary, NodeError> {
     Ok(engine.summary)
 }
 
-/// The service request layout in force, chosen from `RMW_IMPLEMENTATION` as a ROS 2 process
-/// chooses its RMW.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum ServiceLayout {
-    /// rmw_fastrtps_cpp's (the default): ros2-client's `ServiceMapping::Enhanced`.
-    FastDds,
-    /// rmw_cyclonedds_cpp's: `ServiceMapping::Cyclone`.
-    Cyclone,
-}
-
-impl ServiceLayout {
-    fn from_env() -> Self {
-        Self::of(std::env::var("RMW_IMPLEMENTATION").ok().as_deref())
-    }
-
-    fn of(rmw: Option<&str>) -> Self {
-        match rmw.map(str::trim) {
-            Some("rmw_cyclonedds_cpp") => ServiceLayout::Cyclone,
-            _ => ServiceLayout::FastDds,
-        }
-    }
-
-    fn mapping(self) -> ServiceMapping {
-        match self {
-            ServiceLayout::FastDds => ServiceMapping::Enhanced,
-            ServiceLayout::Cyclone => ServiceMapping::Cyclone,
-        }
-    }
-
-    fn describe(self) -> &'static str {
-        match self {
-            ServiceLayout::FastDds => {
-                "services answer in rmw_fastrtps_cpp's request layout (RMW_IMPLEMENTATION=rmw_cyclonedds_cpp selects Cyclone DDS's)"
-            }
-            ServiceLayout::Cyclone => {
-                "services answer in rmw_cyclonedds_cpp's request layout (from RMW_IMPLEMENTATION)"
-            }
-        }
-    }
-}
-
 /// One `~/change_state` request: the transition, its callback on the engine, the completion,
 /// both published on `~/transition_event`; returns whether it succeeded.
 fn change_state(
@@ -422,26 +382,4 @@ fn change_state(
         ),
     );
     outcome == Outcome::Success
-}
-
-#[cfg(test)]
-mod tests {
-    use super::ServiceLayout;
-
-    #[test]
-    fn the_layout_follows_rmw_implementation() {
-        assert_eq!(ServiceLayout::of(None), ServiceLayout::FastDds);
-        assert_eq!(
-            ServiceLayout::of(Some("rmw_fastrtps_cpp")),
-            ServiceLayout::FastDds
-        );
-        assert_eq!(
-            ServiceLayout::of(Some("rmw_cyclonedds_cpp")),
-            ServiceLayout::Cyclone
-        );
-        assert_eq!(
-            ServiceLayout::of(Some(" rmw_cyclonedds_cpp ")),
-            ServiceLayout::Cyclone
-        );
-    }
 }
