@@ -89,7 +89,10 @@ thread_ticks() {
   for f in /proc/"$1"/task/*/stat; do
     # The name is in parentheses and may hold spaces: split after the last ')'.
     awk '{ s = $0; i = index(s, ") "); name = substr(s, index(s, "(") + 1, i - index(s, "(") - 1);
-           split(substr(s, i + 2), a, " "); gsub(/ /, "_", name); print FILENAME, name, a[12] + a[13] }' "$f" 2>/dev/null || true
+           split(substr(s, i + 2), a, " "); gsub(/ /, "_", name); printf "%s %s %d ", FILENAME, name, a[12] + a[13] }' "$f" 2>/dev/null || true
+    # Context switches: the thread's wake-ups (voluntary) and preemptions.
+    awk '/^voluntary_ctxt_switches/ { v = $2 } /^nonvoluntary_ctxt_switches/ { n = $2 } END { print v + n }' \
+      "${f%/stat}/status" 2>/dev/null || echo 0
   done
 }
 proc_ticks() { awk '{ s = $0; i = index(s, ") "); split(substr(s, i + 2), a, " "); print a[12] + a[13] }' "/proc/$1/stat"; }
@@ -196,13 +199,20 @@ def threads(tag):
     window = float(rd(f"{tag}.window", "0") or 0)
     if not a or not b or window <= 0:
         return
-    before = {l.split()[0]: int(l.split()[2]) for l in a.splitlines()}
-    rows = {}
+    before = {l.split()[0]: (int(l.split()[2]), int(l.split()[3])) for l in a.splitlines() if len(l.split()) == 4}
+    rows, switches = {}, {}
     for l in b.splitlines():
-        f, name, ticks = l.split()
-        rows[name] = rows.get(name, 0) + int(ticks) - before.get(f, 0)
-    parts = [f"{n} {t / hz / window * 100:.1f}" for n, t in sorted(rows.items(), key=lambda x: -x[1]) if t > 0]
+        if len(l.split()) != 4:
+            continue
+        f, name, ticks, sw = l.split()
+        t0, s0 = before.get(f, (0, 0))
+        rows[name] = rows.get(name, 0) + int(ticks) - t0
+        switches[name] = switches.get(name, 0) + int(sw) - s0
+    order = sorted(rows.items(), key=lambda x: -x[1])
+    parts = [f"{n} {t / hz / window * 100:.1f}" for n, t in order if t > 0]
     print(f"  {tag} per thread     " + ", ".join(parts) + " (% of one core)")
+    parts = [f"{n} {switches[n] / window:.0f}" for n, t in order if t > 0]
+    print(f"  {tag} switches       " + ", ".join(parts) + " (context switches per second)")
 threads("node")
 bare = rd("bare.cpu")
 if bare is not None:
