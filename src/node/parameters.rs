@@ -291,8 +291,7 @@ impl NodeConfig {
             ));
         }
         // The DDS side must never preempt the loop it delivers for.
-        if self.dds_realtime_priority > 0 && self.dds_realtime_priority >= self.realtime_priority
-        {
+        if self.dds_realtime_priority > 0 && self.dds_realtime_priority >= self.realtime_priority {
             return Err(format!(
                 "parameter `dds_realtime_priority` = {} is invalid: must be below the loop's `realtime_priority` = {}{}",
                 self.dds_realtime_priority,
@@ -487,7 +486,10 @@ mod tests {
         let both = c
             .with_start_up([i("dds_realtime_priority", 60), i("realtime_priority", 80)])
             .expect("60 below 80, given first");
-        assert_eq!((both.realtime_priority, both.dds_realtime_priority), (80, 60));
+        assert_eq!(
+            (both.realtime_priority, both.dds_realtime_priority),
+            (80, 60)
+        );
         for (dds, rt) in [(80, 80), (81, 80), (10, 0)] {
             let e = c.with_start_up([i("realtime_priority", rt), i("dds_realtime_priority", dds)]);
             assert!(

@@ -336,8 +336,12 @@ mod tests {
             _: Stamp,
             m: crate::ros::msg::diagnostic_msgs::DiagnosticArray,
         ) -> Result<(), Self::Error> {
-            let rate = m.status[0].values.iter().find(|kv| kv.key == "rate_hz_achieved");
-            self.1.extend(rate.and_then(|kv| kv.value.parse::<f64>().ok()));
+            let rate = m.status[0]
+                .values
+                .iter()
+                .find(|kv| kv.key == "rate_hz_achieved");
+            self.1
+                .extend(rate.and_then(|kv| kv.value.parse::<f64>().ok()));
             Ok(())
         }
         fn withheld(&mut self, _: f64, _: Withheld) -> Result<(), Self::Error> {

@@ -30,10 +30,10 @@ pub mod summary;
 pub mod topics;
 
 pub use self::drain::{Drain, DrainSettings};
-pub use self::summary::Summary;
 pub use self::measured::{MeasuredRejection, measured_state};
 pub use self::sink::{TelemetrySink, TickMessages};
 pub use self::stamp::{Stamp, StampOrigin, Timebase};
+pub use self::summary::Summary;
 
 use std::sync::atomic::AtomicU64;
 
