@@ -1,5 +1,5 @@
 //! What a live run reports at its end ([`Summary`]: the node prints it as `QG_SUMMARY`, the
-//! benchmark reads it), and the run's bookkeeping behind it ([`RunTiming`]), all on the loop's
+//! benchmark reads it), and the run's bookkeeping behind it (`RunTiming`), all on the loop's
 //! own clock: the publishing thread's times would make a drain held up at the start look like
 //! a rate above target.
 
