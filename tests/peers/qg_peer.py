@@ -41,6 +41,7 @@ os.environ.setdefault("CYCLONEDDS_URI", CYCLONE_CONFIG)
 from cyclonedds.core import Policy, Qos  # noqa: E402
 from cyclonedds.domain import DomainParticipant  # noqa: E402
 from cyclonedds.idl import IdlStruct  # noqa: E402
+from cyclonedds.internal import InvalidSample  # noqa: E402
 import cyclonedds.idl.types as t  # noqa: E402
 from cyclonedds.pub import DataWriter  # noqa: E402
 from cyclonedds.sub import DataReader  # noqa: E402
@@ -409,7 +410,9 @@ def take_all(reader: DataReader, n: int = 10000, rounds: int = 4) -> list:
     out = []
     for _ in range(rounds):
         got = reader.take(N=n)
-        out.extend(s for s in got if hasattr(s, "__dataclass_fields__"))
+        # An InvalidSample (an instance disposed or unregistered, as when the node's writer goes
+        # away) is a dataclass too: test for it by type, or it reaches code that reads fields.
+        out.extend(s for s in got if not isinstance(s, InvalidSample))
         if len(got) < n:
             break
     return out
