@@ -107,6 +107,16 @@ fn as_f64(name: &str, v: &ParameterValue) -> Result<f64, String> {
     }
 }
 
+/// A SCHED_FIFO priority in [0, `max`] (0 = off).
+fn as_priority(name: &str, v: &ParameterValue, max: u8) -> Result<u8, String> {
+    match v {
+        ParameterValue::Integer(i) if (0..=i64::from(max)).contains(i) => Ok(*i as u8),
+        other => Err(format!(
+            "parameter `{name}` must be an integer in [0, {max}] (0 = off), got {other:?}"
+        )),
+    }
+}
+
 fn as_bool(name: &str, v: &ParameterValue) -> Result<bool, String> {
     match v {
         ParameterValue::Boolean(b) => Ok(*b),
@@ -223,26 +233,9 @@ impl NodeConfig {
             "use_sim_time" => c.use_sim_time = as_bool(name, value)?,
             "min_speed" => c.limits.min_speed = as_f64(name, value)?,
             "max_speed" => c.limits.max_speed = as_f64(name, value)?,
-            "realtime_priority" => match value {
-                ParameterValue::Integer(i) if (0..=99).contains(i) => {
-                    c.realtime_priority = *i as u8
-                }
-                other => {
-                    return Err(format!(
-                        "parameter `realtime_priority` must be an integer in [0, 99] (0 = off), got {other:?}"
-                    ));
-                }
-            },
-            "dds_realtime_priority" => match value {
-                ParameterValue::Integer(i) if (0..=98).contains(i) => {
-                    c.dds_realtime_priority = *i as u8
-                }
-                other => {
-                    return Err(format!(
-                        "parameter `dds_realtime_priority` must be an integer in [0, 98] (0 = off), got {other:?}"
-                    ));
-                }
-            },
+            "realtime_priority" => c.realtime_priority = as_priority(name, value, 99)?,
+            // At most 98: it must stay below the loop's, which is at most 99.
+            "dds_realtime_priority" => c.dds_realtime_priority = as_priority(name, value, 98)?,
             "lock_memory" => c.lock_memory = as_bool(name, value)?,
             "publish_tf" => c.publish_tf = as_bool(name, value)?,
             "feedback" => {

@@ -349,6 +349,19 @@ mod tests {
         }
     }
 
+    /// A live drain of the loop's queues at 1 kHz.
+    fn live_drain(io: crate::rt::RtIo) -> Drain {
+        Drain::new(
+            io.samples,
+            io.events,
+            io.stats,
+            Arc::new(IoCounters::default()),
+            Timebase::Live(StampOrigin::Fixed(0)),
+            1000.0,
+            "test".into(),
+        )
+    }
+
     fn settings() -> DrainSettings {
         DrainSettings {
             frame: "odom".into(),
@@ -367,15 +380,7 @@ mod tests {
         let start = ResetPoint::limit_cycle(RunningParams::marathon()).expect("limit cycle");
         let (mut core, io) =
             rt_pair(start, start.speed, 1000.0, Capacities::default()).expect("loop");
-        let mut drain = Drain::new(
-            io.samples,
-            io.events,
-            io.stats,
-            Arc::new(IoCounters::default()),
-            Timebase::Live(StampOrigin::Fixed(0)),
-            1000.0,
-            "test".into(),
-        );
+        let mut drain = live_drain(io);
         let mut sink = Count::default();
         for k in 0..1000 {
             assert_eq!(core.run_due(core.deadline_ns(k)), 1);
@@ -405,15 +410,7 @@ mod tests {
         for k in 31..=3000 {
             assert_eq!(core.run_due(core.deadline_ns(k)), 1);
         }
-        let mut drain = Drain::new(
-            io.samples,
-            io.events,
-            io.stats,
-            Arc::new(IoCounters::default()),
-            Timebase::Live(StampOrigin::Fixed(0)),
-            1000.0,
-            "test".into(),
-        );
+        let mut drain = live_drain(io);
         let mut sink = Count::default();
         let Ok(()) = drain.drain(&mut sink, &settings());
         assert_eq!(sink.0, 3001);
