@@ -3,7 +3,6 @@
 //! hands it, and the publishing thread (`qg-pub`) that runs the drain. All DDS writes happen on
 //! that thread, none on the loop's.
 
-use std::os::fd::OwnedFd;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
@@ -21,6 +20,7 @@ use crate::ros::msg::nav_msgs::Odometry;
 use crate::ros::msg::quartic_gait::{GaitEvent, GaitState};
 use crate::ros::msg::tf2_msgs::TFMessage;
 use crate::rt::EventRecord;
+use crate::rt::wake::WakeWaiter;
 use crate::telemetry::sink::Withheld;
 use crate::telemetry::topics::{self, TopicSpec};
 use crate::telemetry::{
@@ -194,13 +194,14 @@ impl TelemetrySink for DdsSink {
     }
 }
 
-/// The publishing thread: wakes when the loop signals (or every 100 ms), re-sends command
-/// slots that were full, and drains the loop's queues into the DDS sink.
+/// The publishing thread: wakes when the loop has queued a batch ([`WakeWaiter`]: on its own
+/// timer at the loop's next deadline, or on the loop's signal) or every 100 ms, re-sends
+/// command slots that were full, and drains the loop's queues into the DDS sink.
 pub(crate) struct PublishLoop {
     pub sink: DdsSink,
     pub drain: Drain,
     pub control: Arc<Mutex<Control>>,
-    pub wake: OwnedFd,
+    pub wake: WakeWaiter,
     pub stop: Arc<AtomicBool>,
 }
 
@@ -213,7 +214,7 @@ impl PublishLoop {
         log: Logger,
         active: Arc<AtomicBool>,
         control: Arc<Mutex<Control>>,
-        wake: OwnedFd,
+        wake: WakeWaiter,
         stop: Arc<AtomicBool>,
     ) -> Self {
         Self {
@@ -234,7 +235,6 @@ impl PublishLoop {
     /// Runs until the stop flag is set; returns the run's summary and the publishers (a
     /// managed node configured again publishes on the same ones).
     pub fn run(mut self) -> (Summary, Publishers) {
-        let mut buf = [0u8; 8];
         let mut settings = DrainSettings {
             frame: String::new(),
             publish_tf: false,
@@ -242,18 +242,9 @@ impl PublishLoop {
             feedback: None,
         };
         while !self.stop.load(Ordering::Relaxed) {
-            {
-                let mut fds = [rustix::event::PollFd::new(
-                    &self.wake,
-                    rustix::event::PollFlags::IN,
-                )];
-                let timeout = rustix::event::Timespec {
-                    tv_sec: 0,
-                    tv_nsec: 100_000_000,
-                };
-                let _ = rustix::event::poll(&mut fds, Some(&timeout));
-            }
-            let _ = rustix::io::read(&self.wake, &mut buf);
+            let drain = &self.drain;
+            self.wake
+                .wait(|| drain.queued(), std::time::Duration::from_millis(100));
             {
                 let mut c = lock(&self.control);
                 c.flush();

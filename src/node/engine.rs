@@ -7,7 +7,6 @@
 //! it again on a clock that resumes at the parked loop time, so no tick is skipped and none is
 //! caught up. Publishing is gated at the sink: nothing is published while inactive.
 
-use std::os::fd::OwnedFd;
 use std::sync::atomic::{AtomicBool, AtomicI64, Ordering};
 use std::sync::{Arc, Mutex, mpsc};
 use std::thread::JoinHandle;
@@ -22,6 +21,7 @@ use super::measured::MeasuredInput;
 use super::worker;
 use crate::ros::msg::nav_msgs::Odometry;
 use crate::rt::clock::system_time_ns;
+use crate::rt::wake::{WakeNotifier, wake_pair};
 use crate::rt::{
     Capacities, ResetPoint, RtCore, RtOptions, RtThread, SimClockFeed, SteadyClock, Target, rt_pair,
 };
@@ -62,7 +62,7 @@ struct Configured {
     publisher: (JoinHandle<(Summary, Publishers)>, Arc<AtomicBool>),
     worker: (JoinHandle<mpsc::Receiver<Job>>, Arc<AtomicBool>),
     measured: MeasuredInput,
-    wake_tx: OwnedFd,
+    notifier: WakeNotifier,
     options: RtOptions,
 }
 
@@ -116,12 +116,8 @@ impl Engine {
         })?;
         let (core, io) = rt_pair(start, start.speed, config.rate_hz, Capacities::default())
             .map_err(|e| ConfigureError::Refused(e.to_string()))?;
-        let (wake_rx, wake_tx) = rustix::event::eventfd(
-            0,
-            rustix::event::EventfdFlags::CLOEXEC | rustix::event::EventfdFlags::NONBLOCK,
-        )
-        .and_then(|rx| rustix::io::dup(&rx).map(|tx| (rx, tx)))
-        .map_err(|e| ConfigureError::Fatal(format!("eventfd: {e}")))?;
+        let (notifier, waiter) = wake_pair((1e9 / config.rate_hz).round() as i64)
+            .map_err(|e| ConfigureError::Fatal(format!("eventfd: {e}")))?;
         // A thread the OS refuses to create takes the publishers or the job queue with it: the
         // engine cannot be configured again, and the error says so.
         let Some((pubs, jobs)) = self.idle.take() else {
@@ -159,7 +155,7 @@ impl Engine {
             self.logger(node),
             self.active.clone(),
             self.shared.control.clone(),
-            wake_rx,
+            waiter,
             pub_stop.clone(),
         );
         let lc_stop = Arc::new(AtomicBool::new(false));
@@ -189,7 +185,7 @@ impl Engine {
             publisher: (pub_thread, pub_stop),
             worker: (lc_thread, lc_stop),
             measured,
-            wake_tx,
+            notifier,
             options: RtOptions {
                 priority: config.realtime_priority,
                 lock_memory: config.lock_memory,
@@ -203,7 +199,7 @@ impl Engine {
         let c = self.configured.as_mut().ok_or("not configured")?;
         let core = c.parked.take().ok_or("already active")?;
         let loop_ns = core.deadline_ns(core.next_tick());
-        let wake = rustix::io::dup(&c.wake_tx).map_err(|e| format!("eventfd: {e}"))?;
+        let wake = c.notifier.clone();
         let spawned = match &self.shared.time {
             TimeSource::Steady(origin) => {
                 // The clock and the stamps' origin start on the loop thread after its

@@ -18,6 +18,12 @@ pub trait Clock: Send {
     /// Sleeps until `deadline_ns` or for at most [`MAX_WAIT_NS`], whichever is first, and
     /// returns [`Self::now_ns`]. It may return early; the loop checks the time again.
     fn wait_until(&mut self, deadline_ns: i64) -> Option<i64>;
+    /// The monotonic time (`CLOCK_MONOTONIC`, ns) at which this clock reads `loop_ns`, if the
+    /// clock is the monotonic one: another thread can then sleep to a deadline of the loop.
+    fn monotonic_at(&self, loop_ns: i64) -> Option<i64> {
+        let _ = loop_ns;
+        None
+    }
 }
 
 /// The monotonic clock, sleeping with `clock_nanosleep(TIMER_ABSTIME)` on absolute deadlines.
@@ -69,6 +75,10 @@ impl Clock for SteadyClock {
         // EINTR only shortens the wait; the loop re-checks the time.
         let _ = rustix::thread::clock_nanosleep_absolute(ClockId::Monotonic, &ts);
         self.now_ns()
+    }
+
+    fn monotonic_at(&self, loop_ns: i64) -> Option<i64> {
+        Some(self.origin.saturating_add(loop_ns))
     }
 }
 

@@ -29,6 +29,7 @@ pub mod handoff;
 mod records;
 mod stats;
 mod thread;
+pub mod wake;
 
 pub use self::clock::{Clock, SimClock, SimClockFeed, SteadyClock};
 pub use self::command::{

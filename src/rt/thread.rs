@@ -1,13 +1,13 @@
 //! The loop thread: sleeps to absolute deadlines t_k = k / rate_hz on a [`Clock`], processes
 //! every due tick with [`RtCore::run_due`], then wakes the publishing side.
 
-use std::os::fd::OwnedFd;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::thread::JoinHandle;
 
 use super::clock::Clock;
 use super::core::RtCore;
+use super::wake::WakeNotifier;
 
 /// Opt-in real-time settings; each failure only produces a warning.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -84,13 +84,13 @@ pub struct RtThread {
 }
 
 impl RtThread {
-    /// Starts the loop. `wake` (an eventfd) is written after each batch of ticks so the
-    /// publishing side can block on it. Returns the thread and the warnings of [`apply_rt_options`].
+    /// Starts the loop. `wake` is told after each batch of ticks, with the monotonic time of
+    /// the next deadline, so the publishing side can sleep to it. Returns the thread and the warnings of [`apply_rt_options`].
     pub fn spawn<C: Clock + 'static>(
         core: RtCore,
         clock: C,
         opts: RtOptions,
-        wake: Option<OwnedFd>,
+        wake: Option<WakeNotifier>,
     ) -> std::io::Result<(Self, Vec<String>)> {
         Self::spawn_with(core, move || clock, opts, wake)
     }
@@ -103,7 +103,7 @@ impl RtThread {
         mut core: RtCore,
         make_clock: impl FnOnce() -> C + Send + 'static,
         opts: RtOptions,
-        wake: Option<OwnedFd>,
+        wake: Option<WakeNotifier>,
     ) -> std::io::Result<(Self, Vec<String>)> {
         let stop = Arc::new(AtomicBool::new(false));
         let stop_rt = stop.clone();
@@ -116,18 +116,19 @@ impl RtThread {
                 // Sent once the clock runs, so the caller's return means the origin is set.
                 let _ = warn_tx.send(warnings);
                 drop(warn_tx);
-                let one = 1u64.to_ne_bytes();
                 while !stop_rt.load(Ordering::Relaxed) {
                     let deadline = core.deadline_ns(core.next_tick());
                     let Some(now) = clock.wait_until(deadline) else {
                         continue;
                     };
                     if core.run_due(now) > 0
-                        && let Some(fd) = &wake
+                        && let Some(w) = &wake
                     {
-                        // A counter write; never blocks short of 2^64 pending wake-ups.
-                        let _ = rustix::io::write(fd, &one);
+                        w.batch_queued(clock.monotonic_at(core.deadline_ns(core.next_tick())));
                     }
+                }
+                if let Some(w) = &wake {
+                    w.stopped();
                 }
                 core
             })?;

@@ -108,6 +108,11 @@ impl Drain {
         }
     }
 
+    /// Whether the loop has queued a tick or an event since the last [`Self::drain`].
+    pub fn queued(&self) -> bool {
+        !self.samples.is_empty() || !self.events.is_empty()
+    }
+
     /// Pops everything queued, events first, then ticks, and hands it to `sink`; closes the
     /// diagnostics window when it is due.
     pub fn drain<S: TelemetrySink>(
@@ -185,8 +190,11 @@ impl Drain {
                 to_ns,
                 ..
             } => {
-                let period_ns = (1e9 / self.rate_hz).round() as i64;
-                from_ns.get_or_insert(RunTiming::deadline_ns(r) - period_ns);
+                // The window of the first tick starts one period before its deadline.
+                let rate_hz = self.rate_hz;
+                from_ns.get_or_insert_with(|| {
+                    RunTiming::deadline_ns(r) - (1e9 / rate_hz).round() as i64
+                });
                 *to_ns = Some(RunTiming::wake_ns(r));
                 timing.record(r);
                 if let Some(run) = &mut self.run {
