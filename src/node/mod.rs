@@ -22,6 +22,7 @@ mod control;
 mod dds;
 mod engine;
 mod env;
+mod frame_id;
 pub mod lifecycle;
 mod lifecycle_server;
 mod log;
