@@ -28,17 +28,13 @@
 # thread of both, mean rate over the run.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-load=0
 args=("$@")
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --load) load="$2"; shift 2 ;;
-    --load=*) load="${1#--load=}"; shift ;;
-    *) break ;;
-  esac
-done
+# shellcheck source=benches/load.sh
+. "$root/benches/load.sh"
+take_load_option 0 "$@"
+set -- "${ARGS[@]}"
+load="$LOAD"
 secs="${1:-30}"
-case "$load" in ''|*[!0-9]*) echo "--load needs a count, got '$load'" >&2; exit 2 ;; esac
 py="${QG_PYTHON:-$root/.venv/bin/python}"
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$root/target}"
 if [ "${QG_IN_NETNS:-}" != 1 ]; then
@@ -79,10 +75,9 @@ trap 'exit 130' INT TERM
 
 # Busy loops, each bounded by `timeout` to the run's whole length (the run plus
 # discovery), so none can outlive the run even if this script is killed with SIGKILL.
-for _ in $(seq 1 "$load"); do
-  timeout $((2 * secs + 60)) sh -c 'while :; do :; done' &
-  pids+=($!)
-done
+BUSY=()
+start_busy_loops "$load" $((2 * secs + 60))
+pids+=("${BUSY[@]}")
 
 # Sums utime+stime (clock ticks) per thread of PID: "tid name ticks" lines.
 thread_ticks() {

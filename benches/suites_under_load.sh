@@ -14,19 +14,16 @@
 # Touch $QG_OUT/pause to hold the next run (the busy loops stop while paused).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-load=2
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --load) load="$2"; shift 2 ;;
-    --load=*) load="${1#--load=}"; shift ;;
-    *) break ;;
-  esac
-done
+# shellcheck source=benches/load.sh
+. "$root/benches/load.sh"
+take_load_option 2 "$@"
+set -- "${ARGS[@]}"
+load="$LOAD"
 rounds="${1:-20}"
 [ $# -gt 0 ] && shift
 suites=("$@")
 [ ${#suites[@]} -gt 0 ] || suites=(node_peer node_rclpy node_secure secure_cyclone anchor_mujoco)
-case "$load$rounds" in ''|*[!0-9]*) echo "--load and ROUNDS are counts" >&2; exit 2 ;; esac
+case "$rounds" in ''|*[!0-9]*) echo "ROUNDS is a count, got '$rounds'" >&2; exit 2 ;; esac
 out="${QG_OUT:-$(mktemp -d)}"
 mkdir -p "$out"
 export QG_REQUIRE_PEERS=1
@@ -42,18 +39,15 @@ for s in "${suites[@]}"; do
   [ -x "${bin[$s]:-}" ] || { echo "no test binary for suite $s" >&2; exit 2; }
 done
 
-busy=()
+BUSY=()
 start_load() {
   # Each loop is bounded by `timeout` (an hour) and stopped by stop_load and the trap.
-  for _ in $(seq 1 "$load"); do
-    timeout 3600 sh -c 'while :; do :; done' &
-    busy+=($!)
-  done
+  start_busy_loops "$load" 3600
 }
 stop_load() {
-  for p in "${busy[@]}"; do kill "$p" 2>/dev/null || true; done
-  for p in "${busy[@]}"; do wait "$p" 2>/dev/null || true; done
-  busy=()
+  for p in "${BUSY[@]}"; do kill "$p" 2>/dev/null || true; done
+  for p in "${BUSY[@]}"; do wait "$p" 2>/dev/null || true; done
+  BUSY=()
 }
 trap stop_load EXIT
 trap 'exit 130' INT TERM
