@@ -262,6 +262,38 @@ def leg_force_of(m) -> float:
     return m.stiffness * m.compression + m.damping * m.compression_rate
 
 
+class ReferenceTrack:
+    """The force reference at the robot's time between template samples: the latest
+    gait_state extrapolated over its age (at most 3 ms) with the rates of leg force and
+    compression between the last two stance samples (at touchdown, the node's own compression
+    rate and no force rate); zero out of stance."""
+
+    MAX_AGE = 0.003
+
+    def __init__(self):
+        self._prev = None          # (t, F, s, in stance) of the previous gait_state
+        self._rate = (0.0, 0.0)    # (dF/dt, ds/dt)
+
+    def add(self, ts: float, m) -> None:
+        """Takes a received gait_state stamped ts (s)."""
+        f, stance = leg_force_of(m), m.phase == 1
+        prev = self._prev
+        if prev is not None and ts > prev[0] and stance and prev[3]:
+            h = ts - prev[0]
+            self._rate = ((f - prev[1]) / h, (m.compression - prev[2]) / h)
+        else:
+            self._rate = (0.0, m.compression_rate if stance else 0.0)
+        self._prev = (ts, f, m.compression, stance)
+
+    def at(self, latest, latest_t: float, t: float) -> ForceReference:
+        """The reference at time t from the latest gait_state (stamped latest_t)."""
+        age = min(max(t - latest_t, 0.0), self.MAX_AGE)
+        on = latest.phase == 1
+        f_ref = leg_force_of(latest) + self._rate[0] * age if on else 0.0
+        s_ref = latest.compression + self._rate[1] * age if on else 0.0
+        return ForceReference(f_ref, s_ref, latest.compression_rate, on)
+
+
 class BadOdom:
     """Which measured_odom to corrupt: windows [(t, duration, kind)]."""
 
@@ -365,11 +397,10 @@ def _run(cfg: AnchorConfig, io: RosIO, log) -> dict:
 
     latest = first
     latest_t = 0.0
-    prev_ref = None            # (t, F, s) of the previous gait_state, for extrapolation
-    ref_rate = (0.0, 0.0)      # (dF/dt, ds/dt)
+    track = ReferenceTrack()
 
     def take_node_output():
-        nonlocal latest, latest_t, prev_ref, ref_rate, pending_states
+        nonlocal latest, latest_t, pending_states
         msgs = pending_states + io.take_states()
         pending_states = []
         for m in msgs:
@@ -382,12 +413,7 @@ def _run(cfg: AnchorConfig, io: RosIO, log) -> dict:
             stance = 1.0 if m.phase == 1 else 0.0
             ttrace.extend((ts, m.com_x, m.com_z, m.vel_x, m.vel_z, stance, f, m.compression,
                            m.amplitude, m.commanded_speed, float(m.stride_index)))
-            if prev_ref is not None and ts > prev_ref[0] and stance and prev_ref[3]:
-                h = ts - prev_ref[0]
-                ref_rate = ((f - prev_ref[1]) / h, (m.compression - prev_ref[2]) / h)
-            else:
-                ref_rate = (0.0, m.compression_rate if stance else 0.0)
-            prev_ref = (ts, f, m.compression, stance)
+            track.add(ts, m)
             if ts >= latest_t:
                 latest, latest_t = m, ts
         for e in io.take(io.event_sub):
@@ -432,13 +458,7 @@ def _run(cfg: AnchorConfig, io: RosIO, log) -> dict:
             params = stride_params_of(latest)
             ref = None
             if cfg.control == "force":
-                # The reference at the robot's time: the latest template sample extrapolated
-                # over its age (≤ max_lag) with its own rates (force and compression).
-                age = min(max(t - latest_t, 0.0), 0.003)
-                in_stance = latest.phase == 1
-                f_ref = leg_force_of(latest) + ref_rate[0] * age if in_stance else 0.0
-                s_ref = latest.compression + ref_rate[1] * age if in_stance else 0.0
-                ref = ForceReference(f_ref, s_ref, latest.compression_rate, in_stance)
+                ref = track.at(latest, latest_t, t)
 
             # ---- measured apex of the robot (what the node also finds in measured_odom)
             if prev_vz > 0.0 >= state.com_vz and t - cur["t0"] > 0.1:

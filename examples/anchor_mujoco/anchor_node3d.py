@@ -50,8 +50,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
 from anchor_lockstep import Lockstep, NodeSilent  # noqa: E402
-from anchor_node import T0_NS, RosIO, gait_event_floats, leg_force_of, stride_params_of  # noqa: E402
-from controller import ForceReference, Gains, RobotModel, vbla_angle  # noqa: E402
+from anchor_node import (T0_NS, ReferenceTrack, RosIO, gait_event_floats, leg_force_of,  # noqa: E402
+                         stride_params_of)
+from controller import Gains, RobotModel, vbla_angle  # noqa: E402
 from controller3d import AnchorController3D, Gains3D  # noqa: E402
 from offline_trial3d import (contact_friction_ratio, fall_reason3d, load_monopod3d,  # noqa: E402
                              tilt_angles)
@@ -220,10 +221,10 @@ def _run3d(cfg: AnchorConfig3D, io: RosIO, log) -> dict:
     nonfinite = {"gait_state": 0, "gait_events": 0}
     received = {"gait_state": 0, "gait_events": 0}
     latest, latest_t = first, 0.0
-    prev_ref, ref_rate = None, (0.0, 0.0)
+    track = ReferenceTrack()
 
     def take_node_output():
-        nonlocal latest, latest_t, prev_ref, ref_rate, pending_states
+        nonlocal latest, latest_t, pending_states
         msgs = pending_states + io.take_states()
         pending_states = []
         for m in msgs:
@@ -237,12 +238,7 @@ def _run3d(cfg: AnchorConfig3D, io: RosIO, log) -> dict:
             ttrace.extend((ts, m.com_x, m.com_y, m.com_z, m.vel_x, m.vel_y, m.vel_z, stance, f,
                            m.heading, m.yaw_rate, m.steering_offset, m.robot_steering_offset,
                            m.amplitude, m.commanded_speed))
-            if prev_ref is not None and ts > prev_ref[0] and stance and prev_ref[3]:
-                h = ts - prev_ref[0]
-                ref_rate = ((f - prev_ref[1]) / h, (m.compression - prev_ref[2]) / h)
-            else:
-                ref_rate = (0.0, m.compression_rate if stance else 0.0)
-            prev_ref = (ts, f, m.compression, stance)
+            track.add(ts, m)
             if ts >= latest_t:
                 latest, latest_t = m, ts
         for e in io.take(io.event_sub):
@@ -286,11 +282,7 @@ def _run3d(cfg: AnchorConfig3D, io: RosIO, log) -> dict:
                 ctrl.set_offset(-latest.robot_steering_offset)
             ref = None
             if cfg.control == "force":
-                age = min(max(t - latest_t, 0.0), 0.003)
-                on = latest.phase == 1
-                f_ref = leg_force_of(latest) + ref_rate[0] * age if on else 0.0
-                s_ref = latest.compression + ref_rate[1] * age if on else 0.0
-                ref = ForceReference(f_ref, s_ref, latest.compression_rate, on)
+                ref = track.at(latest, latest_t, t)
 
             # ---- measured apex (what the node also finds in measured_odom)
             if prev_vz > 0.0 >= v[2] and t - cur["t0"] > 0.1:
