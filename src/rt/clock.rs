@@ -32,11 +32,26 @@ pub struct SteadyClock {
     origin: i64,
 }
 
-fn monotonic_ns() -> i64 {
+/// `CLOCK_MONOTONIC` now (ns).
+pub(crate) fn monotonic_ns() -> i64 {
     let ts = rustix::time::clock_gettime(ClockId::Monotonic);
     ts.tv_sec
         .saturating_mul(1_000_000_000)
         .saturating_add(ts.tv_nsec)
+}
+
+/// A `Timespec` of `ns` nanoseconds (a time or a duration; negative ones floor).
+pub(crate) fn timespec(ns: i64) -> Timespec {
+    Timespec {
+        tv_sec: ns.div_euclid(1_000_000_000),
+        tv_nsec: ns.rem_euclid(1_000_000_000),
+    }
+}
+
+/// Sleeps until `CLOCK_MONOTONIC` reads `ns` (`clock_nanosleep(TIMER_ABSTIME)`). EINTR only
+/// shortens the sleep: callers look at the time or their condition again.
+pub(crate) fn sleep_until_monotonic(ns: i64) {
+    let _ = rustix::thread::clock_nanosleep_absolute(ClockId::Monotonic, &timespec(ns));
 }
 
 impl SteadyClock {
@@ -68,12 +83,7 @@ impl Clock for SteadyClock {
     fn wait_until(&mut self, deadline_ns: i64) -> Option<i64> {
         let now = monotonic_ns() - self.origin;
         let target = self.origin + deadline_ns.min(now.saturating_add(MAX_WAIT_NS));
-        let ts = Timespec {
-            tv_sec: target.div_euclid(1_000_000_000),
-            tv_nsec: target.rem_euclid(1_000_000_000),
-        };
-        // EINTR only shortens the wait; the loop re-checks the time.
-        let _ = rustix::thread::clock_nanosleep_absolute(ClockId::Monotonic, &ts);
+        sleep_until_monotonic(target);
         self.now_ns()
     }
 

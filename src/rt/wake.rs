@@ -29,7 +29,8 @@ use std::sync::atomic::{AtomicBool, AtomicI64, Ordering, fence};
 use std::time::Duration;
 
 use rustix::event::{EventfdFlags, PollFd, PollFlags, eventfd, poll};
-use rustix::time::{ClockId, Timespec};
+
+use super::clock::{monotonic_ns, sleep_until_monotonic, timespec};
 
 /// The lead's floor (ns).
 pub const MIN_LEAD_NS: i64 = 2_000;
@@ -103,13 +104,6 @@ pub fn wake_pair(period_ns: i64) -> io::Result<(WakeNotifier, WakeWaiter)> {
     ))
 }
 
-fn monotonic_ns() -> i64 {
-    let ts = rustix::time::clock_gettime(ClockId::Monotonic);
-    ts.tv_sec
-        .saturating_mul(1_000_000_000)
-        .saturating_add(ts.tv_nsec)
-}
-
 impl WakeNotifier {
     /// A batch of ticks is queued; `next_due_ns` is the monotonic time of the next deadline
     /// (`None` when the loop's clock is not the monotonic one).
@@ -161,13 +155,7 @@ impl WakeWaiter {
             }
             let at = due.saturating_add(self.lead_ns);
             if at > start {
-                let at = at.min(start.saturating_add(timeout_ns));
-                let ts = Timespec {
-                    tv_sec: at.div_euclid(1_000_000_000),
-                    tv_nsec: at.rem_euclid(1_000_000_000),
-                };
-                // EINTR only shortens the sleep: the queue is looked at either way.
-                let _ = rustix::thread::clock_nanosleep_absolute(ClockId::Monotonic, &ts);
+                sleep_until_monotonic(at.min(start.saturating_add(timeout_ns)));
             }
             if queued() {
                 self.lead_ns = (self.lead_ns - LEAD_STEP_NS).max(MIN_LEAD_NS);
@@ -183,11 +171,7 @@ impl WakeWaiter {
         }
         let left = timeout_ns.saturating_sub(monotonic_ns() - start).max(0);
         let mut fds = [PollFd::new(&s.fd, PollFlags::IN)];
-        let ts = Timespec {
-            tv_sec: left / 1_000_000_000,
-            tv_nsec: left % 1_000_000_000,
-        };
-        let _ = poll(&mut fds, Some(&ts));
+        let _ = poll(&mut fds, Some(&timespec(left)));
         let mut buf = [0u8; 8];
         let signalled = rustix::io::read(&s.fd, &mut buf).is_ok();
         s.waiting.store(false, Ordering::Relaxed);
