@@ -85,7 +85,8 @@ pub struct RtThread {
 
 impl RtThread {
     /// Starts the loop. `wake` is told after each batch of ticks, with the monotonic time of
-    /// the next deadline, so the publishing side can sleep to it. Returns the thread and the warnings of [`apply_rt_options`].
+    /// the next deadline, so the publishing side can sleep to it. Returns the thread and the
+    /// warnings of [`apply_rt_options`].
     pub fn spawn<C: Clock + 'static>(
         core: RtCore,
         clock: C,
