@@ -25,14 +25,15 @@ def test_commands_followed_and_bad_ones_rejected():
     states_r = peer.reader("gait_state", q.GaitState, q.qos_reliable(5000))
     events_r = peer.reader("gait_events", q.GaitEvent, q.qos_reliable(1000, transient_local=True))
     diag_r = peer.reader("diagnostics", q.DiagnosticArray)
-    rosout_r = peer.reader("rosout", q.Log, q.qos_reliable(1000))
+    rosout_r = peer.reader("rosout", q.Log, q.qos_rosout())
     vel_w = peer.writer("cmd_vel", q.Twist)
     amp_w = peer.writer("cmd_amplitude", q.Float64)
     with q.NodeProcess() as node:
         q.wait_until(lambda: states_r.take(N=1), 20, what="first gait_state")
-        # Wait until the node's command readers match our writers.
-        q.wait_until(lambda: vel_w.get_matched_subscriptions() and amp_w.get_matched_subscriptions(), 20,
-                     what="command readers")
+        # Wait until the node's command readers match our writers, and our /rosout reader its
+        # writer (the warnings below are looked for there).
+        q.wait_until(lambda: vel_w.get_matched_subscriptions() and amp_w.get_matched_subscriptions()
+                     and rosout_r.get_matched_publications(), 20, what="command readers and /rosout")
         q.take_all(states_r)
         q.take_all(events_r)
 

@@ -43,11 +43,12 @@ def test_bad_odometry_is_rejected_and_good_odometry_makes_feedback_live():
     states_r = peer.reader("gait_state", q.GaitState, q.qos_reliable(5000))
     odom_r = peer.reader("com_odom", q.Odometry, q.qos_reliable(2000))
     diag_r = peer.reader("diagnostics", q.DiagnosticArray)
-    rosout_r = peer.reader("rosout", q.Log, q.qos_reliable(1000))
+    rosout_r = peer.reader("rosout", q.Log, q.qos_rosout())
     meas_w = peer.writer("measured_odom", q.Odometry)
     with q.NodeProcess(args=["--ros-args", "-p", "feedback:=speed"]) as node:
         q.wait_until(lambda: states_r.take(N=1), 20, what="first gait_state")
-        q.wait_until(lambda: meas_w.get_matched_subscriptions(), 20, what="measured_odom reader")
+        q.wait_until(lambda: meas_w.get_matched_subscriptions() and rosout_r.get_matched_publications(), 20,
+                     what="measured_odom reader and /rosout")
         now = time.time_ns()
         bad = [
             _odom("odom", now, math.nan, 0.9, 5.0, 0.0),

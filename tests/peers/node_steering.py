@@ -59,11 +59,12 @@ def test_a_twist_steers_the_template_and_bad_turns_are_clipped_or_rejected():
     states_r = peer.reader("gait_state", q.GaitState, q.qos_reliable(5000))
     odom_r = peer.reader("com_odom", q.Odometry, q.qos_reliable(100))
     diag_r = peer.reader("diagnostics", q.DiagnosticArray)
-    rosout_r = peer.reader("rosout", q.Log, q.qos_reliable(1000))
+    rosout_r = peer.reader("rosout", q.Log, q.qos_rosout())
     vel_w = peer.writer("cmd_vel", q.Twist)
     with q.NodeProcess() as node:
         q.wait_until(lambda: states_r.take(N=1), 30, what="first gait_state")
-        q.wait_until(lambda: vel_w.get_matched_subscriptions(), 30, what="the node's cmd_vel reader")
+        q.wait_until(lambda: vel_w.get_matched_subscriptions() and rosout_r.get_matched_publications(), 30,
+                     what="the node's cmd_vel reader and /rosout")
         # The heading controller of the start gait holds the line first.
         _wait_diag(diag_r, lambda d: int(d.get("steered_strides", "0")) >= 1, 30, "steered strides")
         vel_w.write(_twist(5.46, 0.0, 0.3))
@@ -104,11 +105,12 @@ def test_planar_mode_rejects_a_turn_and_stays_in_its_plane():
     peer = q.Peer()
     states_r = peer.reader("gait_state", q.GaitState, q.qos_reliable(5000))
     diag_r = peer.reader("diagnostics", q.DiagnosticArray)
-    rosout_r = peer.reader("rosout", q.Log, q.qos_reliable(1000))
+    rosout_r = peer.reader("rosout", q.Log, q.qos_rosout())
     vel_w = peer.writer("cmd_vel", q.Twist)
     with q.NodeProcess(args=["--ros-args", "-p", "planar:=true"]) as node:
         q.wait_until(lambda: states_r.take(N=1), 30, what="first gait_state")
-        q.wait_until(lambda: vel_w.get_matched_subscriptions(), 30, what="the node's cmd_vel reader")
+        q.wait_until(lambda: vel_w.get_matched_subscriptions() and rosout_r.get_matched_publications(), 30,
+                     what="the node's cmd_vel reader and /rosout")
         vel_w.write(_twist(5.46, 0.0, 0.3))
         vel_w.write(_twist(5.46, 0.5, 0.0))
         _wait_diag(diag_r, lambda d: d["rejected_commands"] == "2", 20, "both turns rejected")
