@@ -98,21 +98,42 @@ def tick_stamps(msgs) -> list[int]:
 
 
 # ---- the rclpy peer ----
-class Collector:
-    """Messages of one subscription, appended by the executor thread."""
+def _header_ns_or_none(msg):
+    header = getattr(msg, "header", None)
+    return None if header is None else stamp_ns(header.stamp)
 
-    def __init__(self):
+
+class Collector:
+    """Messages of one subscription, appended by the executor thread, with their stamps.
+
+    The stamp (ns) of each message is read once, as it arrives, by `stamp` (the header's by
+    default; None for a message without one), so that a wait on stamps costs the waiting
+    thread a copy of a list of ints, not a pass over every message received so far: under load
+    such a pass, every poll, took the GIL from the executor thread and slowed what it waited for.
+    """
+
+    def __init__(self, stamp=None):
         self._lock = threading.Lock()
         self._msgs = []
+        self._ns = []
+        self._stamp = stamp or _header_ns_or_none
 
     def __call__(self, msg):
+        ns = self._stamp(msg)
         with self._lock:
             self._msgs.append(msg)
+            if ns is not None:
+                self._ns.append(ns)
 
     def take(self) -> list:
         with self._lock:
-            out, self._msgs = self._msgs, []
+            out, self._msgs, self._ns = self._msgs, [], []
         return out
+
+    def stamps(self) -> list[int]:
+        """The stamps (ns) of the messages held, in arrival order."""
+        with self._lock:
+            return list(self._ns)
 
     def peek(self) -> list:
         with self._lock:
@@ -148,8 +169,10 @@ class Peer:
                     return
                 raise
 
-    def subscribe(self, typ, topic: str, qos: QoSProfile) -> Collector:
-        c = Collector()
+    def subscribe(self, typ, topic: str, qos: QoSProfile, stamp=None) -> Collector:
+        """A subscription collecting every message; `stamp(msg)` gives a message's stamp (ns)
+        for `Collector.stamps` (default: its header's)."""
+        c = Collector(stamp)
         self.node.create_subscription(typ, topic, c, qos)
         return c
 

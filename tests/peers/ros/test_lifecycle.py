@@ -157,7 +157,7 @@ def test_lifecycle_transitions_from_rclpy(peer):
         t_activate = time.time_ns()
         # The loop resumes on a second activate.
         assert lc.change(ACTIVATE) and lc.state() == ACTIVE
-        r.wait_until(lambda: sum(1 for t in _stamps(states.peek()) if t >= t_activate) > RATE_HZ,
+        r.wait_until(lambda: sum(1 for t in states.stamps() if t >= t_activate) > RATE_HZ,
                      what="gait_state after the second activate")
         assert lc.change(DEACTIVATE) and lc.change(CLEANUP) and lc.state() == UNCONFIGURED
         assert lc.change(UNCONFIGURED_SHUTDOWN) and lc.state() == FINALIZED

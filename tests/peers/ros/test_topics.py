@@ -51,9 +51,9 @@ def check_impedance_law(s):
     assert abs(c - s.damping) <= 1e-9 * scale + 1e-12, (c, s.damping)
 
 
-def _matched(a, b) -> int:
+def _common(a: list[int], b: list[int]) -> int:
     """How many stamps two per-tick streams have in common."""
-    return len(set(r.tick_stamps(a)) & set(r.tick_stamps(b)))
+    return len(set(a) & set(b))
 
 
 def test_every_topic_decoded_with_values_checked(peer):
@@ -72,11 +72,11 @@ def test_every_topic_decoded_with_values_checked(peer):
         # diagnostics, and the events up to the 1500th tick, so that every phase below has its
         # events.
         def enough():
-            s = states.peek()
+            s = states.stamps()
             return (len(s) >= 2000 and forces.count() >= 2000 and odoms.count() >= 2000
                     and diags.count() >= 3 and events.count() >= 9
-                    and r.stamp_ns(events.peek()[-1].header.stamp) > r.stamp_ns(s[1500].header.stamp)
-                    and _matched(s, forces.peek()) > 1500 and _matched(s, odoms.peek()) > 1500)
+                    and events.stamps()[-1] > s[1500]
+                    and _common(s, forces.stamps()) > 1500 and _common(s, odoms.stamps()) > 1500)
 
         try:
             r.wait_until(enough, 3 * r.WAIT, what="2000 ticks on each per-tick topic, 3 diagnostics, 9 events")
@@ -181,11 +181,11 @@ def test_tf_decoded_when_enabled(peer):
     from quartic_gait.msg import GaitState
     from tf2_msgs.msg import TFMessage
 
-    tf = peer.subscribe(TFMessage, "/tf", r.reliable(5000))
+    tf = peer.subscribe(TFMessage, "/tf", r.reliable(5000),
+                        stamp=lambda m: r.stamp_ns(m.transforms[0].header.stamp))
     states = peer.subscribe(GaitState, "gait_state", r.reliable(5000))
     with r.NodeProcess(args=["--ros-args", "-p", "publish_tf:=true", "-p", "world_frame:=map"]) as node:
-        stamps = lambda c: {r.stamp_ns(m.transforms[0].header.stamp) for m in c.peek()}  # noqa: E731
-        r.wait_until(lambda: len(stamps(tf) & set(r.tick_stamps(states.peek()))) > 1000,
+        r.wait_until(lambda: _common(tf.stamps(), states.stamps()) > 1000,
                      what="1000 ticks on both /tf and gait_state")
         tfs, sts = tf.take(), states.take()
         assert node.alive(), node.log()
