@@ -99,8 +99,7 @@ def tick_stamps(msgs) -> list[int]:
 
 # ---- the rclpy peer ----
 def _header_ns_or_none(msg):
-    header = getattr(msg, "header", None)
-    return None if header is None else stamp_ns(header.stamp)
+    return header_ns(msg) if hasattr(msg, "header") else None
 
 
 class Collector:
