@@ -380,8 +380,8 @@ PUBLISHED = {
 
 
 def qos_rosout() -> Qos:
-    """A /rosout reader's QoS: reliable and transient-local, as `ros2 topic echo /rosout` and
-    rcl's own rosout readers ask. The node's /rosout writer (ros2-client's) is reliable and
+    """A /rosout reader's QoS: reliable and transient-local, what `ros2 topic echo /rosout`
+    picks for a transient-local publisher. The node's /rosout writer (ros2-client's) is reliable and
     transient-local with a history of 1 and a 10 s lifespan, so a reader it matches only after a
     warning (discovery on a loaded machine) still gets the latest line; a volatile one gets
     nothing written before the match. A test also waits for the reader to match the node's
