@@ -20,6 +20,7 @@ use crate::ros::msg::nav_msgs::Odometry;
 use crate::ros::msg::quartic_gait::{GaitEvent, GaitState};
 use crate::ros::msg::tf2_msgs::TFMessage;
 use crate::rt::EventRecord;
+use crate::rt::shared::SharedLoop;
 use crate::rt::wake::WakeWaiter;
 use crate::telemetry::sink::Withheld;
 use crate::telemetry::topics::{self, TopicSpec};
@@ -194,14 +195,16 @@ impl TelemetrySink for DdsSink {
     }
 }
 
-/// The publishing thread: wakes when the loop has queued a batch ([`WakeWaiter`]: on its own
-/// timer at the loop's next deadline, or on the loop's signal) or every 100 ms, re-sends
-/// command slots that were full, and drains the loop's queues into the DDS sink.
+/// The publishing thread: runs each tick itself at its deadline while the loop is shared with
+/// it ([`SharedLoop::turn`]), or else wakes when the loop has queued a batch ([`WakeWaiter`]:
+/// on its own timer at the loop's next deadline, or on the loop's signal) or every 100 ms;
+/// then re-sends command slots that were full, and drains the loop's queues into the DDS sink.
 pub(crate) struct PublishLoop {
     pub sink: DdsSink,
     pub drain: Drain,
     pub control: Arc<Mutex<Control>>,
     pub wake: WakeWaiter,
+    pub shared: Arc<SharedLoop>,
     pub stop: Arc<AtomicBool>,
 }
 
@@ -215,6 +218,7 @@ impl PublishLoop {
         active: Arc<AtomicBool>,
         control: Arc<Mutex<Control>>,
         wake: WakeWaiter,
+        shared: Arc<SharedLoop>,
         stop: Arc<AtomicBool>,
     ) -> Self {
         Self {
@@ -228,6 +232,7 @@ impl PublishLoop {
             drain,
             control,
             wake,
+            shared,
             stop,
         }
     }
@@ -241,10 +246,17 @@ impl PublishLoop {
             regulating: false,
             feedback: None,
         };
+        // This thread sleeps to the loop's deadlines (its own turns, or the lead after them).
+        crate::rt::clock::precise_timer_slack();
         while !self.stop.load(Ordering::Relaxed) {
-            let drain = &self.drain;
-            self.wake
-                .wait(|| drain.queued(), std::time::Duration::from_millis(100));
+            if !self.shared.turn() {
+                let (drain, shared) = (&self.drain, &self.shared);
+                // A loop started in `shared` is a reason to stop waiting too: its turns begin.
+                self.wake.wait(
+                    || drain.queued() || shared.is_running(),
+                    std::time::Duration::from_millis(100),
+                );
+            }
             {
                 let mut c = lock(&self.control);
                 c.flush();

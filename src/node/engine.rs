@@ -21,6 +21,7 @@ use super::measured::MeasuredInput;
 use super::worker;
 use crate::ros::msg::nav_msgs::Odometry;
 use crate::rt::clock::system_time_ns;
+use crate::rt::shared::SharedLoop;
 use crate::rt::wake::{WakeNotifier, wake_pair};
 use crate::rt::{
     Capacities, ResetPoint, RtCore, RtOptions, RtThread, SimClockFeed, SteadyClock, Target, rt_pair,
@@ -63,6 +64,8 @@ struct Configured {
     worker: (JoinHandle<mpsc::Receiver<Job>>, Arc<AtomicBool>),
     measured: MeasuredInput,
     notifier: WakeNotifier,
+    /// The loop as the publishing thread shares it (used at `realtime_priority` 0, steady clock).
+    shared: Arc<SharedLoop>,
     options: RtOptions,
 }
 
@@ -148,6 +151,7 @@ impl Engine {
             self.shared.hardware_id.clone(),
         );
         let pub_stop = Arc::new(AtomicBool::new(false));
+        let shared = Arc::new(SharedLoop::default());
         let publisher = PublishLoop::new(
             pubs,
             drain,
@@ -156,6 +160,7 @@ impl Engine {
             self.active.clone(),
             self.shared.control.clone(),
             waiter,
+            shared.clone(),
             pub_stop.clone(),
         );
         let lc_stop = Arc::new(AtomicBool::new(false));
@@ -186,6 +191,7 @@ impl Engine {
             worker: (lc_thread, lc_stop),
             measured,
             notifier,
+            shared,
             options: RtOptions {
                 priority: config.realtime_priority,
                 lock_memory: config.lock_memory,
@@ -205,15 +211,22 @@ impl Engine {
                 // The clock and the stamps' origin start on the loop thread after its
                 // real-time settings (mlockall can take tens of ms), not before.
                 let origin = origin.clone();
-                RtThread::spawn_with(
-                    core,
-                    move || {
-                        origin.store(system_time_ns() - loop_ns, Ordering::Release);
-                        SteadyClock::resumed_at(loop_ns)
-                    },
-                    c.options,
-                    Some(wake),
-                )
+                let make_clock = move || {
+                    origin.store(system_time_ns() - loop_ns, Ordering::Release);
+                    SteadyClock::resumed_at(loop_ns)
+                };
+                if c.options.priority == 0 {
+                    // No real-time loop to keep apart from DDS: one wake-up a tick (rt::shared).
+                    RtThread::spawn_shared(
+                        core,
+                        make_clock,
+                        c.options,
+                        c.shared.clone(),
+                        Some(wake),
+                    )
+                } else {
+                    RtThread::spawn_with(core, make_clock, c.options, Some(wake))
+                }
             }
             TimeSource::Sim(feed) => {
                 if loop_ns > 0 {

@@ -48,6 +48,13 @@ pub(crate) fn timespec(ns: i64) -> Timespec {
     }
 }
 
+/// Sets the calling thread's timer slack to 1 ns, for a thread that sleeps to deadlines: a
+/// normal thread's default of 50 µs would be added to every wake-up. A refusal leaves the
+/// default (later wake-ups, nothing else).
+pub fn precise_timer_slack() {
+    let _ = rustix::thread::set_current_timer_slack(std::num::NonZeroU64::new(1));
+}
+
 /// Sleeps until `CLOCK_MONOTONIC` reads `ns` (`clock_nanosleep(TIMER_ABSTIME)`). EINTR only
 /// shortens the sleep: callers look at the time or their condition again.
 pub(crate) fn sleep_until_monotonic(ns: i64) {

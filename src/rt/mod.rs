@@ -27,6 +27,7 @@ mod core;
 pub mod feedback;
 pub mod handoff;
 mod records;
+pub mod shared;
 mod stats;
 mod thread;
 pub mod wake;

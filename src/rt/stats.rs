@@ -43,6 +43,9 @@ pub struct RtStats {
     pub steering_clipped: AtomicU64,
     /// Heading of the last measured apex (rad, atan2(ẏ, ẋ)), as `f64::to_bits` (NaN before).
     pub measured_apex_heading: AtomicU64,
+    /// Times the loop thread took the ticks over from a publishing thread that left them
+    /// [`super::shared::GRACE_TICKS`] periods late ([`super::shared`]).
+    pub watchdog_takeovers: AtomicU64,
 }
 
 impl RtStats {

@@ -1,12 +1,14 @@
 //! The loop thread: sleeps to absolute deadlines t_k = k / rate_hz on a [`Clock`], processes
-//! every due tick with [`RtCore::run_due`], then wakes the publishing side.
+//! every due tick with [`RtCore::run_due`], then wakes the publishing side; or, sharing the
+//! loop with the publishing thread ([`RtThread::spawn_shared`]), its watchdog.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::thread::JoinHandle;
 
-use super::clock::Clock;
+use super::clock::{Clock, SteadyClock};
 use super::core::RtCore;
+use super::shared::SharedLoop;
 use super::wake::WakeNotifier;
 
 /// Opt-in real-time settings; each failure only produces a warning.
@@ -80,7 +82,7 @@ pub fn leave_realtime() -> Result<(), String> {
 /// A running loop thread.
 pub struct RtThread {
     stop: Arc<AtomicBool>,
-    handle: Option<JoinHandle<RtCore>>,
+    handle: Option<JoinHandle<Option<RtCore>>>,
 }
 
 impl RtThread {
@@ -131,6 +133,44 @@ impl RtThread {
                 if let Some(w) = &wake {
                     w.stopped();
                 }
+                Some(core)
+            })?;
+        let warnings = warn_rx.recv().unwrap_or_default();
+        Ok((
+            Self {
+                stop,
+                handle: Some(handle),
+            },
+            warnings,
+        ))
+    }
+
+    /// Starts the loop in `shared`, the publishing thread taking each tick as it wakes at its
+    /// deadline and this thread the watchdog ([`SharedLoop::watch`]); for a loop at the default
+    /// policy on the steady clock, made on this thread by `make_clock` once `opts` are applied.
+    pub fn spawn_shared(
+        core: RtCore,
+        make_clock: impl FnOnce() -> SteadyClock + Send + 'static,
+        opts: RtOptions,
+        shared: Arc<SharedLoop>,
+        wake: Option<WakeNotifier>,
+    ) -> std::io::Result<(Self, Vec<String>)> {
+        let stop = Arc::new(AtomicBool::new(false));
+        let stop_rt = stop.clone();
+        let (warn_tx, warn_rx) = std::sync::mpsc::sync_channel(1);
+        let handle = std::thread::Builder::new()
+            .name("qg-rt".into())
+            .spawn(move || {
+                let warnings = apply_rt_options(opts);
+                let clock = make_clock();
+                let _ = warn_tx.send(warnings);
+                drop(warn_tx);
+                let core = shared.watch(core, clock, wake.as_ref(), || {
+                    stop_rt.load(Ordering::Relaxed)
+                });
+                if let Some(w) = &wake {
+                    w.stopped();
+                }
                 core
             })?;
         let warnings = warn_rx.recv().unwrap_or_default();
@@ -151,7 +191,7 @@ impl RtThread {
     /// Stops the loop and returns its state (`None` if the thread panicked).
     pub fn join(mut self) -> Option<RtCore> {
         self.request_stop();
-        self.handle.take().and_then(|h| h.join().ok())
+        self.handle.take().and_then(|h| h.join().ok().flatten())
     }
 }
 

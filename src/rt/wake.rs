@@ -30,7 +30,7 @@ use std::time::Duration;
 
 use rustix::event::{EventfdFlags, PollFd, PollFlags, eventfd, poll};
 
-use super::clock::{monotonic_ns, sleep_until_monotonic, timespec};
+use super::clock::{monotonic_ns, precise_timer_slack, sleep_until_monotonic, timespec};
 
 /// The lead's floor (ns).
 pub const MIN_LEAD_NS: i64 = 2_000;
@@ -137,8 +137,7 @@ impl WakeWaiter {
     pub fn wait(&mut self, mut queued: impl FnMut() -> bool, timeout: Duration) -> Woken {
         if !self.precise {
             self.precise = true;
-            // A refusal leaves the default slack: later wake-ups, nothing else.
-            let _ = rustix::thread::set_current_timer_slack(std::num::NonZeroU64::new(1));
+            precise_timer_slack();
         }
         let s = &*self.shared;
         let timeout_ns = i64::try_from(timeout.as_nanos()).unwrap_or(i64::MAX);

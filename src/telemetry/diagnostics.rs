@@ -75,6 +75,8 @@ pub struct LoopDiagnostics {
     pub steered_strides: u64,
     /// Of those, the ones clipped to the steering map's limit.
     pub steering_clipped: u64,
+    /// Times the loop thread took the ticks over from a late publishing thread, so far.
+    pub watchdog_takeovers: u64,
 }
 
 /// The `/diagnostics` message: one status `"<hardware_id>: loop"`, WARN if the achieved rate
@@ -124,6 +126,7 @@ pub fn diagnostics_message(stamp: Time, hardware_id: &str, d: &LoopDiagnostics) 
         kv("heading", format!("{:.4}", d.heading)),
         kv("steered_strides", d.steered_strides.to_string()),
         kv("steering_clipped", d.steering_clipped.to_string()),
+        kv("watchdog_takeovers", d.watchdog_takeovers.to_string()),
     ];
     if let Some(f) = d.realtime_factor {
         values.push(kv("realtime_factor", format!("{f:.3}")));

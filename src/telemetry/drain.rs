@@ -237,6 +237,7 @@ impl Drain {
             heading,
             steered_strides: RtStats::get(&self.stats.steered_strides),
             steering_clipped: RtStats::get(&self.stats.steering_clipped),
+            watchdog_takeovers: RtStats::get(&self.stats.watchdog_takeovers),
             ..LoopDiagnostics::default()
         };
         if let Some(mode) = settings.feedback {

@@ -53,6 +53,8 @@ pub struct Summary {
     pub faults: u64,
     /// Publish calls that failed.
     pub publish_errors: u64,
+    /// Times the loop thread took the ticks over from a late publishing thread (`rt::shared`).
+    pub watchdog_takeovers: u64,
 }
 
 /// The ticks after this much loop time from the first are the run after start-up.
@@ -151,6 +153,7 @@ impl RunTiming {
             rejected_commands: counters.rejected.load(Ordering::Relaxed),
             faults: RtStats::get(&stats.faults),
             publish_errors: counters.publish_errors.load(Ordering::Relaxed),
+            watchdog_takeovers: RtStats::get(&stats.watchdog_takeovers),
         }
     }
 }

@@ -31,7 +31,7 @@ DIAG_KEYS = [
     'compute_p50_us', 'compute_p99_us', 'overruns', 'dropped_samples', 'dropped_events',
     'rejected_commands', 'faults', 'commanded_speed', 'actual_speed', 'speed_regulation',
     'regulated_strides', 'publish_errors', 'clipped_commands', 'commanded_yaw_rate', 'heading',
-    'steered_strides', 'steering_clipped',
+    'steered_strides', 'steering_clipped', 'watchdog_takeovers',
 ]
 
 
