@@ -1,18 +1,21 @@
 //! The real-time loop and its hand-offs (no ROS here).
 //!
-//! One thread ticks at `rate_hz` on absolute deadlines t_k = k / rate_hz ([`RtThread`]); each
-//! tick advances the simulator *exactly* to t_k with the core's real-time mode
-//! (`RunningSim::advance_to`), so a sample is the exact model state at its stamp whatever the
-//! wake-up delay, and each event carries its located time. A late wake-up processes every
-//! tick it missed, each to its own t_k (counted as overruns): no interval is skipped.
+//! The loop ticks at `rate_hz` on absolute deadlines t_k = k / rate_hz, on a thread of its own
+//! ([`RtThread`]) or, at the default scheduling policy, on the publishing thread's wake-ups
+//! with the loop thread as a watchdog ([`shared`]); each tick advances the simulator *exactly*
+//! to t_k with the core's real-time mode (`RunningSim::advance_to`), so a sample is the exact
+//! model state at its stamp whatever the wake-up delay, and each event carries its located
+//! time. A late wake-up processes every tick it missed, each to its own t_k (counted as
+//! overruns): no interval is skipped.
 //!
-//! The thread never allocates, locks or calls DDS: commands arrive through latest-value slots
-//! ([`handoff::latest_slot`]), samples and events leave through bounded SPSC queues that count
-//! drops. Commands are checked before they are sent ([`command`]) and take effect at the next
-//! apex (`schedule_params`). With speed regulation on, the [`Target`] carries a
-//! `SpeedController` (built off the loop) and the loop sets δ from it at every exact apex
-//! (`set_params_in_flight`: in flight the leg force is zero). A fall or a model error emits a `Fall` event and restarts the model
-//! at the apex of the current limit cycle ([`ResetPoint`]); the loop keeps running.
+//! A tick never allocates or calls DDS, and on its own thread takes no lock: commands arrive
+//! through latest-value slots ([`handoff::latest_slot`]), samples and events leave through
+//! bounded SPSC queues that count drops. Commands are checked before they are sent
+//! ([`command`]) and take effect at the next apex (`schedule_params`). With speed regulation
+//! on, the [`Target`] carries a `SpeedController` (built off the loop) and the loop sets δ from
+//! it at every exact apex (`set_params_in_flight`: in flight the leg force is zero). A fall or
+//! a model error emits a `Fall` event and restarts the model at the apex of the current limit
+//! cycle ([`ResetPoint`]); the loop keeps running.
 //!
 //! With `feedback` on, the robot's measured centre-of-mass states arrive through another SPSC
 //! queue; the loop finds the robot's apexes in them and regulates δ on those, or restarts the

@@ -183,7 +183,8 @@ impl RtThread {
         ))
     }
 
-    /// Asks the loop to stop; it ends within one tick or [`super::clock::MAX_WAIT_NS`].
+    /// Asks the loop to stop; it ends within one tick or [`super::clock::MAX_WAIT_NS`] (a
+    /// watchdog: within [`super::shared::GRACE_TICKS`] ticks).
     pub fn request_stop(&self) {
         self.stop.store(true, Ordering::Relaxed);
     }

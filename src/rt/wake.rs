@@ -1,5 +1,7 @@
 //! The loop's signal to the publishing side that a batch of ticks is queued, made so that a
-//! tick on the monotonic clock costs the loop no system call and no cross-core wake-up.
+//! tick on the monotonic clock costs the loop no system call and no cross-core wake-up. It
+//! serves a loop on a thread of its own; a loop shared with the publishing thread
+//! ([`super::shared`]) signals only when it starts and when its watchdog runs ticks.
 //!
 //! The publishing thread knows when the next batch is due: the loop tells it the monotonic time
 //! of its next deadline. It sleeps on its own timer until that time plus a lead, and finds the
