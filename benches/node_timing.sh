@@ -169,7 +169,7 @@ print(f"conditions            {load} busy loop(s); node loop and reference at {p
 goal = 1.5 * ref["wake_p99_us"] + 20
 print(f"node ticks            {node['ticks']} over {node['elapsed_s']:.2f} s, mean rate {node['mean_rate_hz']:.3f} Hz"
       f" ({(node['mean_rate_hz'] / 1000 - 1) * 100:+.4f} %), contiguous={node['contiguous']}, overruns {node['overruns']},"
-      f" drops {node['sample_drops']}")
+      f" drops {node['sample_drops']}, watchdog takeovers {node.get('watchdog_takeovers', 0)}")
 print(f"wake-up lateness      node p50 {node['wake_p50_us']:.1f} / p99 {node['wake_p99_us']:.1f} / max {node['wake_max_us']:.1f} us")
 if "steady_wake_p99_us" in node:
     sgoal = 1.5 * ref.get("steady_wake_p99_us", ref["wake_p99_us"]) + 20
