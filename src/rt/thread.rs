@@ -108,41 +108,23 @@ impl RtThread {
         opts: RtOptions,
         wake: Option<WakeNotifier>,
     ) -> std::io::Result<(Self, Vec<String>)> {
-        let stop = Arc::new(AtomicBool::new(false));
-        let stop_rt = stop.clone();
-        let (warn_tx, warn_rx) = std::sync::mpsc::sync_channel(1);
-        let handle = std::thread::Builder::new()
-            .name("qg-rt".into())
-            .spawn(move || {
-                let warnings = apply_rt_options(opts);
-                let mut clock = make_clock();
-                // Sent once the clock runs, so the caller's return means the origin is set.
-                let _ = warn_tx.send(warnings);
-                drop(warn_tx);
-                while !stop_rt.load(Ordering::Relaxed) {
-                    let deadline = core.deadline_ns(core.next_tick());
-                    let Some(now) = clock.wait_until(deadline) else {
-                        continue;
-                    };
-                    if core.run_due(now) > 0
-                        && let Some(w) = &wake
-                    {
-                        w.batch_queued(clock.monotonic_at(core.deadline_ns(core.next_tick())));
-                    }
+        Self::start(make_clock, opts, move |mut clock, stop| {
+            while !stop.load(Ordering::Relaxed) {
+                let deadline = core.deadline_ns(core.next_tick());
+                let Some(now) = clock.wait_until(deadline) else {
+                    continue;
+                };
+                if core.run_due(now) > 0
+                    && let Some(w) = &wake
+                {
+                    w.batch_queued(clock.monotonic_at(core.deadline_ns(core.next_tick())));
                 }
-                if let Some(w) = &wake {
-                    w.stopped();
-                }
-                Some(core)
-            })?;
-        let warnings = warn_rx.recv().unwrap_or_default();
-        Ok((
-            Self {
-                stop,
-                handle: Some(handle),
-            },
-            warnings,
-        ))
+            }
+            if let Some(w) = &wake {
+                w.stopped();
+            }
+            Some(core)
+        })
     }
 
     /// Starts the loop in `shared`, the publishing thread taking each tick as it wakes at its
@@ -155,6 +137,23 @@ impl RtThread {
         shared: Arc<SharedLoop>,
         wake: Option<WakeNotifier>,
     ) -> std::io::Result<(Self, Vec<String>)> {
+        Self::start(make_clock, opts, move |clock, stop| {
+            let core = shared.watch(core, clock, wake.as_ref(), || stop.load(Ordering::Relaxed));
+            if let Some(w) = &wake {
+                w.stopped();
+            }
+            core
+        })
+    }
+
+    /// The thread `qg-rt`: applies `opts`, makes the clock, then runs `body` until the stop
+    /// flag it is given is set. Returns once the clock runs, so the caller's return means the
+    /// loop's origin is set.
+    fn start<C: Clock + 'static>(
+        make_clock: impl FnOnce() -> C + Send + 'static,
+        opts: RtOptions,
+        body: impl FnOnce(C, &AtomicBool) -> Option<RtCore> + Send + 'static,
+    ) -> std::io::Result<(Self, Vec<String>)> {
         let stop = Arc::new(AtomicBool::new(false));
         let stop_rt = stop.clone();
         let (warn_tx, warn_rx) = std::sync::mpsc::sync_channel(1);
@@ -165,13 +164,7 @@ impl RtThread {
                 let clock = make_clock();
                 let _ = warn_tx.send(warnings);
                 drop(warn_tx);
-                let core = shared.watch(core, clock, wake.as_ref(), || {
-                    stop_rt.load(Ordering::Relaxed)
-                });
-                if let Some(w) = &wake {
-                    w.stopped();
-                }
-                core
+                body(clock, &stop_rt)
             })?;
         let warnings = warn_rx.recv().unwrap_or_default();
         Ok((
