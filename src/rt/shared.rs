@@ -4,13 +4,13 @@
 //! thread has left [`GRACE_TICKS`] periods late (a publish held up by DDS), and every tick
 //! after them on time until that thread is back.
 //!
-//! Why two threads cost more than one: a thread woken by its own timer costs its core about
-//! 12 µs of CPU on a VM (the exit to the hypervisor and the context switch), the model's tick
-//! about 2 µs. A loop thread beside a publishing thread is two wake-ups a tick, so at 1 kHz
-//! about 1.2 % of one core more than one thread doing both. A real-time loop
-//! (`realtime_priority`) keeps a thread of its own that never calls DDS; at the default policy
-//! the loop has no deadline it could be guaranteed, and the watchdog bounds what a stalled
-//! publish holds the model up by: a tick is at most the grace plus one watchdog wake-up late.
+//! Why: a thread woken by its own timer costs its core more CPU than the model's tick (on a VM
+//! several times more: the exit to the hypervisor and the context switch; `docs/performance.md`
+//! has the figures), and a loop thread beside a publishing thread is two such wake-ups a tick
+//! where one thread doing both is one. A real-time loop (`realtime_priority`) keeps a thread of
+//! its own that never calls DDS; at the default policy the loop has no deadline it could be
+//! guaranteed, and the watchdog bounds what a stalled publish holds the model up by: a tick is
+//! at most the grace plus one watchdog wake-up late.
 //!
 //! The core is behind a mutex that each tick takes once, uncontended except in the rare tick
 //! that both threads reach at once: the publishing thread then leaves it to the watchdog
@@ -159,6 +159,7 @@ impl SharedLoop {
             let overdue = now.saturating_sub(oldest) >= grace_ns;
             if overdue || takeover {
                 if overdue {
+                    // Once per stall: a takeover still on is the same one.
                     RtStats::add(&stats.watchdog_takeovers, u64::from(!takeover));
                 }
                 let (n, next) = r.run_due(now);
