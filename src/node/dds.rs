@@ -246,7 +246,8 @@ impl PublishLoop {
             regulating: false,
             feedback: None,
         };
-        // This thread sleeps to the loop's deadlines (its own turns, or the lead after them).
+        // This thread sleeps to the loop's deadlines: its turns in the shared loop, or the
+        // deadline plus `rt::wake`'s lead.
         crate::rt::clock::precise_timer_slack();
         while !self.stop.load(Ordering::Relaxed) {
             if !self.shared.turn() {

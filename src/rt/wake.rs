@@ -17,8 +17,9 @@
 //! 19 [`LEAD_STEP_NS`], one that finds its batch lowers it by one, so it settles where 1 wake-up
 //! in 20 comes early. Such a wake-up waits for the signal, so publishing is never more than
 //! the lead later than with a signal per batch, and a late loop is published as soon as it
-//! queues. The lead stays within [`MIN_LEAD_NS`] and half a period. The waiting thread's timer
-//! slack is set to 1 ns: the default 50 µs of a normal thread would add to every wake-up.
+//! queues. The lead stays within [`MIN_LEAD_NS`] and half a period. The waiting thread sets its
+//! timer slack to 1 ns ([`super::clock::precise_timer_slack`]): the default 50 µs of a normal
+//! thread would add to every wake-up.
 //!
 //! The flag and the queue form a Dekker pair: the loop pushes, then (fence) reads the flag; the
 //! waiter sets the flag, then (fence) looks at the queue. With a sequentially consistent fence
@@ -32,7 +33,7 @@ use std::time::Duration;
 
 use rustix::event::{EventfdFlags, PollFd, PollFlags, eventfd, poll};
 
-use super::clock::{monotonic_ns, precise_timer_slack, sleep_until_monotonic, timespec};
+use super::clock::{monotonic_ns, sleep_until_monotonic, timespec};
 
 /// The lead's floor (ns).
 pub const MIN_LEAD_NS: i64 = 2_000;
@@ -65,8 +66,6 @@ pub struct WakeWaiter {
     shared: Arc<Shared>,
     /// Wake-up time after the due time (ns), adapted as the module doc says.
     lead_ns: i64,
-    /// Whether this thread's timer slack was set (on the first wait, on the waiting thread).
-    precise: bool,
     /// Half the tick period: the lead's cap (ns).
     max_lead_ns: i64,
     /// The due time of the last wait: one not yet moved on is the loop's previous batch, read
@@ -99,7 +98,6 @@ pub fn wake_pair(period_ns: i64) -> io::Result<(WakeNotifier, WakeWaiter)> {
         WakeWaiter {
             shared,
             lead_ns: MIN_LEAD_NS,
-            precise: false,
             max_lead_ns,
             seen_due_ns: UNKNOWN,
         },
@@ -137,10 +135,6 @@ impl WakeWaiter {
     /// the lead when a due time is known, else (or if the batch is not there then) on the
     /// loop's signal.
     pub fn wait(&mut self, mut queued: impl FnMut() -> bool, timeout: Duration) -> Woken {
-        if !self.precise {
-            self.precise = true;
-            precise_timer_slack();
-        }
         let s = &*self.shared;
         let timeout_ns = i64::try_from(timeout.as_nanos()).unwrap_or(i64::MAX);
         let start = monotonic_ns();
